@@ -1,0 +1,269 @@
+"""The ``workbench`` command line: run, scenes, prompts (and the commands other modules add).
+
+Exit codes: 0 success, 1 an episode ran but failed its goal, 2 bad input (a one-line reason on
+stderr, no traceback). ``--json`` prints one JSON object on stdout and nothing else there.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+import os
+import sys
+import traceback
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+@contextlib.contextmanager
+def stdout_to_stderr() -> Iterator[None]:
+    """Send fd 1 to stderr while the simulator runs: pybullet writes C warnings to stdout."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        sys.stdout.flush()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _say(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def add_model_args(p: argparse.ArgumentParser) -> None:
+    """The backend options shared by run, serve and eval."""
+    p.add_argument("--backend", default="offline", help="offline (default), openai, or replay")
+    p.add_argument("--base-url", help="OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1")
+    p.add_argument("--model", help="model name at the endpoint")
+    p.add_argument("--vision-model", help="model for the validity and feedback calls")
+    p.add_argument("--temperature", type=float)
+    p.add_argument("--max-tokens", type=int)
+    p.add_argument("--no-stream", action="store_true", help="ask the endpoint for whole answers")
+    p.add_argument("--session", help="for --backend replay: the recorded session to answer from")
+
+
+def model_config_from_args(args: argparse.Namespace, chunk_delay_s: float = 0.0) -> Any:
+    from workbench.session.runner import ModelConfig
+
+    return ModelConfig(
+        provider=args.backend,
+        model=args.model,
+        base_url=args.base_url,
+        vision_model=args.vision_model,
+        temperature=args.temperature,
+        max_tokens=args.max_tokens,
+        stream=not args.no_stream,
+        session=args.session,
+        chunk_delay_s=chunk_delay_s,
+    )
+
+
+class _Progress:
+    """Prints the loop's progress on stderr as events arrive."""
+
+    def __init__(self) -> None:
+        self.streaming = False
+
+    def __call__(self, e: Any) -> None:
+        k = e.kind
+        if k == "qa" and e.source == "std":
+            _say("Self-QA:")
+            for i, p in enumerate(e.pairs, 1):
+                _say(f"  Q{i}: {p.question}\n  A{i}: {p.answer}")
+        elif k == "plan":
+            head = "Plan" if e.plan.version == 1 else f"Revised plan v{e.plan.version} (resume at step {e.start_index + 1})"
+            _say(f"{head}:")
+            for i, sg in enumerate(e.plan.subgoals, 1):
+                _say(f"  {i:2d}. {sg}")
+            for w in e.warnings:
+                _say(f"  ! {w}")
+        elif k == "failure_injected":
+            _say(f"  ⚡ injected {e.failure.kind}: {e.failure.detail}")
+        elif k == "subgoal_finished":
+            mark = "ok  " if e.success else "FAIL"
+            extra = "" if e.success else f"  [{e.reason}: {e.message}]"
+            _say(f"  {mark} step {e.index + 1}: {e.subgoal}{extra}")
+        elif k == "validity":
+            _say(f"  VSR validity: {'valid' if e.valid else 'invalid'} — {e.reason}")
+        elif k == "redo":
+            _say(f"  VSR: redo {e.subgoal} (attempt {e.attempt})")
+        elif k == "feedback":
+            for p in e.pairs:
+                _say(f"  VSR feedback: {p.answer}")
+        elif k == "notice" and e.level != "info":
+            _say(f"  {e.level}: {e.message}")
+        elif k == "episode_finished":
+            goal = f", goal {e.goal.satisfied}/{e.goal.total}" if e.goal else ""
+            _say(
+                f"{'SUCCEEDED' if e.success else 'FAILED'}: {e.stop_reason}; {e.steps} steps, "
+                f"{e.replans} re-plans, {e.redos} redos, {e.llm_calls} LLM calls{goal}"
+            )
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from workbench.evals.suites import find_task
+    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+
+    task = find_task(args.task, args.scene) if args.task else None
+    instruction = args.instruction if args.instruction is not None else (task.instruction if task else None)
+    if instruction is None:
+        raise ConfigError("give --instruction TEXT or --task ID")
+    config = EpisodeConfig(
+        scene=task.scene if task else args.scene,
+        seed=args.seed if args.seed is not None else (task.seed if task else 0),
+        instruction=instruction,
+        task_id=task.id if task else None,
+        goal=task.goal if task and args.instruction is None else None,
+        variant=args.variant,
+        model=model_config_from_args(args),
+        inject=args.inject or [],
+        max_replans=args.max_replans,
+        max_retries=args.max_retries,
+    )
+    with stdout_to_stderr():
+        runner = EpisodeRunner(config, session_dir=args.out)
+        if not args.quiet:
+            runner.log.subscribe(_Progress())
+        result = runner.run()
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        _say(f"Session: {result['session_dir']} (transcript.md, session.json)")
+    return EXIT_OK if result["success"] else EXIT_FAILED
+
+
+def cmd_scenes(args: argparse.Namespace) -> int:
+    from workbench.sim import SCENES, load_world
+
+    out = []
+    with stdout_to_stderr():
+        for sid in SCENES.keys():
+            world = load_world(sid)
+            vocab = world.vocabulary()
+            states = world.object_states()
+            counts: dict[str, int] = {}
+            for s in states:
+                counts[s.type] = counts.get(s.type, 0) + 1
+            out.append({"id": sid, "actions": vocab.actions, "objects": counts, "types": vocab.object_types})
+            world.close()
+    if args.json:
+        print(json.dumps(out, indent=2))
+    else:
+        for s in out:
+            print(f"{s['id']}: actions {', '.join(s['actions'])}")
+            print("  objects: " + ", ".join(f"{t}×{n}" if n > 1 else t for t, n in sorted(s["objects"].items())))
+    return EXIT_OK
+
+
+def cmd_prompts(args: argparse.Namespace) -> int:
+    from workbench.prompts import PromptLibrary
+
+    lib = PromptLibrary(args.prompts_dir)
+    rows = []
+    for name in lib.names():
+        try:
+            t = lib.get(name)
+            rows.append({"name": name, "purpose": t.purpose, "hash": t.hash, "placeholders": list(t.placeholders), "description": t.description})
+        except WorkbenchError as e:
+            rows.append({"name": name, "error": str(e)})
+    if args.show:
+        print(lib.get(args.show).source, end="")
+        return EXIT_OK
+    if args.json:
+        print(json.dumps({"directory": str(lib.directory), "templates": rows}, indent=2))
+        return EXIT_OK
+    print(f"Prompt templates in {lib.directory}:")
+    for r in rows:
+        if "error" in r:
+            print(f"  {r['name']:10s} INVALID: {r['error']}")
+        else:
+            print(f"  {r['name']:10s} {r['hash']}  {{{', '.join(r['placeholders'])}}}  {r['description']}")
+    return EXIT_OK if all("error" not in r for r in rows) else EXIT_BAD_INPUT
+
+
+Command = Callable[[argparse.Namespace], int]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="workbench", description="Socratic Workbench: zero-shot LLM task planning, made visible.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="plan and execute one instruction headless")
+    run.add_argument("--scene", default="kitchen-v1")
+    run.add_argument("--instruction", help="what the robot should do")
+    run.add_argument("--task", help="a suite task id instead of an instruction (e.g. cool-01)")
+    run.add_argument("--seed", type=int)
+    run.add_argument("--variant", default="socratic", help="socratic, static, no-std or cot")
+    run.add_argument("--inject", action="append", metavar="KIND[@N]", help="arm a failure (repeatable)")
+    run.add_argument("--max-replans", type=int, default=8)
+    run.add_argument("--max-retries", type=int, default=2)
+    run.add_argument("--out", help="session directory (default: a new folder under sessions/)")
+    run.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
+    run.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    add_model_args(run)
+    run.set_defaults(func=cmd_run)
+
+    sc = sub.add_parser("scenes", help="list scenes and their objects")
+    sc.add_argument("--json", action="store_true")
+    sc.set_defaults(func=cmd_scenes)
+
+    pr = sub.add_parser("prompts", help="list (and validate) the prompt templates")
+    pr.add_argument("--prompts-dir")
+    pr.add_argument("--show", metavar="NAME", help="print one template")
+    pr.add_argument("--json", action="store_true")
+    pr.set_defaults(func=cmd_prompts)
+
+    for register in _extensions():
+        register(sub)
+    return p
+
+
+def _extensions() -> list[Callable[[Any], None]]:
+    """Sub-commands defined next to the code they drive (serve, eval, replay)."""
+    found = []
+    for mod, attr in (
+        ("workbench.ui.cli", "register"),
+        ("workbench.evals.cli", "register"),
+        ("workbench.session.replay_cli", "register"),
+    ):
+        try:
+            module = __import__(mod, fromlist=[attr])
+        except ModuleNotFoundError as e:
+            if e.name == mod:
+                continue
+            raise
+        found.append(getattr(module, attr))
+    return found
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except KeyboardInterrupt:
+        _say("interrupted")
+        return 130
+    except (ConfigError, LLMConfigError) as e:
+        _say(f"error: {e}")
+        return EXIT_BAD_INPUT
+    except WorkbenchError as e:
+        _say(f"error: {e}")
+        return EXIT_FAILED
+    except Exception as e:  # noqa: BLE001 - the person gets one line, not a traceback
+        if os.environ.get("WORKBENCH_DEBUG"):
+            traceback.print_exc()
+        _say(f"internal error: {e.__class__.__name__}: {e} (set WORKBENCH_DEBUG=1 for details)")
+        return EXIT_FAILED
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,61 @@
+"""Core types shared by every layer: subgoals, plans, observations, events, errors, registries."""
+
+from workbench.core.errors import (
+    CancelledError,
+    ConfigError,
+    LLMConfigError,
+    LLMError,
+    PlanParseError,
+    PromptError,
+    SceneFileError,
+    WorkbenchError,
+)
+from workbench.core.registry import Registry
+from workbench.core.types import (
+    HOUSEHOLD_ACTIONS,
+    TABLETOP_ACTIONS,
+    Detection,
+    FailureReason,
+    Goal,
+    GoalReport,
+    InjectedFailure,
+    ObjectState,
+    Observation,
+    ObservationRecord,
+    Outcome,
+    Plan,
+    QAPair,
+    Subgoal,
+    Vocabulary,
+)
+from workbench.core.world import MotionCallback, MotionFrame, World
+
+__all__ = [
+    "HOUSEHOLD_ACTIONS",
+    "TABLETOP_ACTIONS",
+    "CancelledError",
+    "ConfigError",
+    "Detection",
+    "FailureReason",
+    "Goal",
+    "GoalReport",
+    "InjectedFailure",
+    "LLMConfigError",
+    "LLMError",
+    "MotionCallback",
+    "MotionFrame",
+    "ObjectState",
+    "Observation",
+    "ObservationRecord",
+    "Outcome",
+    "Plan",
+    "PlanParseError",
+    "PromptError",
+    "QAPair",
+    "Registry",
+    "SceneFileError",
+    "Subgoal",
+    "Vocabulary",
+    "WorkbenchError",
+    "World",
+]

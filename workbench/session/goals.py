@@ -1,0 +1,38 @@
+"""Goals for free-text instructions, so that ``success`` means the instruction's goal holds.
+
+A suite task carries its goal. For an instruction typed by a person the goal is read from the
+instruction by the rule-based interpreter (the same language understanding the offline reasoner
+uses), recorded as a ``goal`` event with source ``interpreted`` so the person can check it.
+When nothing can be read, there is no goal and success means the plan completed.
+"""
+
+from __future__ import annotations
+
+from workbench.core.types import Goal, Vocabulary
+
+
+def goal_for_instruction(instruction: str, vocab: Vocabulary) -> Goal | None:
+    from workbench.llm.offline import interpret
+
+    try:
+        analysis = interpret(instruction, vocab.object_types)
+    except Exception:  # noqa: BLE001 - an unreadable instruction simply has no goal
+        return None
+    if analysis is None or not getattr(analysis, "object_target", ""):
+        return None
+    task_type = getattr(analysis, "task_type", "") or ""
+    parent = getattr(analysis, "parent_target", "") or ""
+    if task_type != "Examine" and not parent:
+        return None
+    present = set(vocab.object_types)
+    obj = analysis.object_target
+    if obj not in present and obj.removesuffix("Sliced") not in present:
+        return None
+    return Goal(
+        task_type=task_type,
+        object_target=obj.removesuffix("Sliced"),
+        parent_target=parent,
+        mrecep_target=getattr(analysis, "mrecep_target", "") or "",
+        toggle_target=getattr(analysis, "toggle_target", "") or "",
+        object_sliced=bool(getattr(analysis, "object_sliced", False)) or obj.endswith("Sliced"),
+    )

@@ -1,0 +1,92 @@
+"""The session's event log: append-only ``events.jsonl`` (flushed per event), frames as JPEG,
+and live subscribers (the browser) fed from the same stream."""
+
+from __future__ import annotations
+
+import secrets
+import threading
+import time
+from collections.abc import Callable
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from workbench.core.events import LIVE_ONLY, Event
+from workbench.core.types import Observation
+
+Subscriber = Callable[[Any], None]
+
+
+def new_session_id() -> str:
+    return datetime.now(UTC).strftime("%Y%m%d-%H%M%S-") + secrets.token_hex(3)
+
+
+def default_sessions_root() -> Path:
+    return Path(__file__).resolve().parents[2] / "sessions"
+
+
+class SessionLog:
+    """Writes one session's events and frames; thread-safe; never loses a written event.
+
+    Each persisted event is one JSON line, written and flushed before :meth:`emit` returns, so a
+    crash or a closed browser loses nothing that was already logged.
+    """
+
+    def __init__(self, directory: Path, session_id: str | None = None) -> None:
+        self.directory = Path(directory)
+        self.session_id = session_id or self.directory.name
+        (self.directory / "frames").mkdir(parents=True, exist_ok=True)
+        self._lock = threading.Lock()
+        self._file = open(self.directory / "events.jsonl", "a", encoding="utf-8")  # noqa: SIM115
+        self._seq = 0
+        self._t0 = time.time()
+        self._subscribers: list[Subscriber] = []
+        self._frame_no = 0
+        self.events: list[Any] = []
+        """The persisted events of this session, in order (kept in memory for exports)."""
+
+    @property
+    def has_subscribers(self) -> bool:
+        return bool(self._subscribers)
+
+    def subscribe(self, fn: Subscriber) -> Callable[[], None]:
+        with self._lock:
+            self._subscribers.append(fn)
+
+        def unsubscribe() -> None:
+            with self._lock:
+                if fn in self._subscribers:
+                    self._subscribers.remove(fn)
+
+        return unsubscribe
+
+    def emit(self, event: Event) -> Event:
+        with self._lock:
+            self._seq += 1
+            event.seq = self._seq
+            event.t = round(time.time(), 4)
+            if event.kind not in LIVE_ONLY:
+                if not self._file.closed:
+                    self._file.write(event.model_dump_json() + "\n")
+                    self._file.flush()
+                self.events.append(event)
+            subscribers = list(self._subscribers)
+        for fn in subscribers:
+            try:
+                fn(event)
+            except Exception:  # noqa: BLE001 - a broken subscriber must not stop the run
+                pass
+        return event
+
+    def save_frame(self, obs: Observation, encode: Callable[[Any], bytes]) -> str:
+        """Write the frame as JPEG; returns its path relative to the session directory."""
+        with self._lock:
+            self._frame_no += 1
+            rel = f"frames/{self._frame_no:04d}.jpg"
+        (self.directory / rel).write_bytes(encode(obs.rgb))
+        return rel
+
+    def close(self) -> None:
+        with self._lock:
+            if not self._file.closed:
+                self._file.close()

@@ -1,0 +1,346 @@
+"""The episode runner: owns a world, a chat model, the Socratic loop and the session log.
+
+It adapts the world to the planner's narrow view (success and frames only), records every
+step with the simulator's hidden reason for the person, evaluates the goal at the end and writes
+the exports. The browser drives the same runner step by step; ``run`` drives it headless.
+"""
+
+from __future__ import annotations
+
+import re
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from workbench.core.errors import CancelledError, ConfigError, LLMError, PlanParseError, PromptError
+from workbench.core.events import (
+    EpisodeFinished,
+    FailureArmed,
+    FailureInjected,
+    GoalSet,
+    InstructionGiven,
+    Motion,
+    Notice,
+    SessionStarted,
+    SubgoalFinished,
+    SubgoalStarted,
+)
+from workbench.core.types import Goal, GoalReport, Subgoal, Vocabulary
+from workbench.core.world import MotionFrame, World
+from workbench.llm.protocol import ChatModel
+from workbench.planner.loop import Limits, SocraticLoop, StepView, encode_jpeg
+from workbench.planner.variants import VARIANTS
+from workbench.prompts import PromptLibrary
+from workbench.session.export import write_exports
+from workbench.session.goals import goal_for_instruction
+from workbench.session.log import SessionLog, default_sessions_root, new_session_id
+
+MAX_INSTRUCTION_CHARS = 1000
+
+
+class ModelConfig(BaseModel):
+    """How to build the chat model; recorded in the session (never the key)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    provider: str = "offline"
+    model: str | None = None
+    base_url: str | None = None
+    vision_model: str | None = None
+    temperature: float | None = None
+    max_tokens: int | None = None
+    stream: bool = True
+    session: str | None = None
+    """For ``replay``: the recorded session to answer from."""
+    chunk_delay_s: float = 0.0
+    """For ``offline``: pause between streamed chunks (the browser uses it to show streaming)."""
+
+
+class EpisodeConfig(BaseModel):
+    """Everything an episode depends on; echoed into ``session_started``."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    scene: str = "kitchen-v1"
+    seed: int = 0
+    instruction: str
+    task_id: str | None = None
+    goal: Goal | None = None
+    variant: str = "socratic"
+    model: ModelConfig = Field(default_factory=ModelConfig)
+    inject: list[str] = Field(default_factory=list)
+    max_retries: int = 2
+    max_replans: int = 8
+    max_steps: int = 80
+    max_failures: int = 10
+    width: int = 320
+    height: int = 240
+    prompts_dir: str | None = None
+
+
+def check_instruction(text: str) -> str:
+    """Refuse instructions no planner could act on, with a one-line reason."""
+    clean = " ".join(text.split())
+    if not clean:
+        raise ConfigError("the instruction is empty")
+    if len(clean) > MAX_INSTRUCTION_CHARS:
+        raise ConfigError(f"the instruction is too long ({len(clean)} characters; at most {MAX_INSTRUCTION_CHARS})")
+    if not re.search(r"[A-Za-z]{2,}", clean):
+        raise ConfigError("the instruction has no words in it")
+    return clean
+
+
+def parse_injection(spec: str) -> tuple[str, int | None]:
+    """``KIND`` or ``KIND@N`` (N: the 1-based subgoal execution it fires at)."""
+    kind, _, at = spec.strip().partition("@")
+    if not kind:
+        raise ConfigError(f"bad failure spec {spec!r} (use KIND or KIND@N)")
+    if not at:
+        return kind, None
+    if not at.isdigit() or int(at) < 1:
+        raise ConfigError(f"bad failure spec {spec!r}: N must be a step number from 1")
+    return kind, int(at) - 1
+
+
+class _PlannerEnv:
+    """The world as the planner sees it; logs what the planner may not see."""
+
+    def __init__(self, runner: EpisodeRunner) -> None:
+        self.runner = runner
+
+    def vocabulary(self) -> Vocabulary:
+        return self.runner.vocab
+
+    def execute(self, subgoal: Subgoal, index: int, attempt: int, plan_version: int) -> StepView:
+        r = self.runner
+        r.log.emit(SubgoalStarted(index=index, subgoal=subgoal, plan_version=plan_version, attempt=attempt))
+        t0 = time.perf_counter()
+        outcome = r.world.execute(subgoal, on_motion=r._on_motion if r.log.has_subscribers else None)
+        if outcome.injected is not None:
+            r.log.emit(FailureInjected(failure=outcome.injected))
+        obs = r.world.observe()
+        path = r.log.save_frame(obs, encode_jpeg)
+        r.log.emit(
+            SubgoalFinished(
+                index=index,
+                subgoal=subgoal,
+                plan_version=plan_version,
+                success=outcome.success,
+                attempt=attempt,
+                reason=outcome.reason.value if outcome.reason else None,
+                message=outcome.message,
+                instance=outcome.instance,
+                observation=obs.record(path),
+                duration_s=round(time.perf_counter() - t0, 4),
+            )
+        )
+        return StepView(outcome.success, obs, path)
+
+
+class EpisodeRunner:
+    """One episode in one session directory.
+
+    Args:
+        config: the episode's settings.
+        world: a built world to reuse (it is reset to ``config.seed``); built when omitted.
+        model: a chat model to reuse; built from ``config.model`` when omitted.
+        session_dir: where the session goes; a new folder under ``sessions/`` when omitted.
+        cancel: set it to stop planning or running at the next safe point.
+    """
+
+    def __init__(
+        self,
+        config: EpisodeConfig,
+        world: World | None = None,
+        model: ChatModel | None = None,
+        session_dir: Path | None = None,
+        sessions_root: Path | None = None,
+        cancel: threading.Event | None = None,
+    ) -> None:
+        instruction = check_instruction(config.instruction)
+        if instruction != config.instruction:
+            config = config.model_copy(update={"instruction": instruction})
+        self.variant = VARIANTS.get(config.variant)
+        self.injections = [parse_injection(s) for s in config.inject]
+        self.prompts = PromptLibrary(config.prompts_dir)
+        self.prompts.validate_all()
+        if world is None:
+            from workbench.sim import load_world
+
+            world = load_world(config.scene, width=config.width, height=config.height, seed=config.seed)
+        self._check_failure_kinds(world)
+        self.world = world
+        self.model = model or build_model(config.model)
+        self.config = config
+        self.cancel = cancel or threading.Event()
+        sid = new_session_id() if session_dir is None else Path(session_dir).name
+        directory = Path(session_dir) if session_dir else (sessions_root or default_sessions_root()) / sid
+        self.log = SessionLog(directory, sid)
+        self.vocab = world.vocabulary()
+        self.loop: SocraticLoop | None = None
+        self.goal: Goal | None = None
+        self.result: dict[str, Any] | None = None
+        self._t0 = time.perf_counter()
+        self._started = False
+
+    def _check_failure_kinds(self, world: World) -> None:
+        from workbench.sim import FAILURES
+
+        for kind, _ in self.injections:
+            FAILURES.get(kind)
+
+    @property
+    def session_dir(self) -> Path:
+        return self.log.directory
+
+    def _on_motion(self, frame: MotionFrame) -> None:
+        self.log.emit(
+            Motion(
+                bodies={k: [list(p), list(q)] for k, (p, q) in frame.bodies.items()},
+                joints=frame.joints,
+                target=frame.target,
+            )
+        )
+
+    # -- phases ----------------------------------------------------------------------------
+    def start(self) -> None:
+        """Reset the world, arm failures and record the session's configuration."""
+        if self._started:
+            return
+        self._started = True
+        cfg = self.config
+        self.world.reset(cfg.seed)
+        self.log.emit(
+            SessionStarted(
+                session_id=self.log.session_id,
+                config=cfg.model_dump(mode="json", exclude_none=True) | {"model": self.model.config()},
+            )
+        )
+        self.log.emit(InstructionGiven(text=cfg.instruction, task_id=cfg.task_id))
+        if cfg.goal is not None:
+            self.goal = cfg.goal
+            self.log.emit(GoalSet(goal=cfg.goal.model_dump(), source="task"))
+        else:
+            self.goal = goal_for_instruction(cfg.instruction, self.vocab)
+            if self.goal is not None:
+                self.log.emit(GoalSet(goal=self.goal.model_dump(), source="interpreted"))
+        for kind, at in self.injections:
+            self.world.arm_failure(kind, at)
+            self.log.emit(FailureArmed(failure_kind=kind, at_step=at))
+        self.loop = SocraticLoop(
+            self.model,
+            self.prompts,
+            self.variant,
+            _PlannerEnv(self),
+            self.log.emit,
+            Limits(cfg.max_retries, cfg.max_replans, cfg.max_steps, cfg.max_failures),
+            cancel=self.cancel,
+        )
+
+    def plan(self) -> None:
+        self.start()
+        assert self.loop is not None
+        self.loop.decompose_and_plan(self.config.instruction)
+
+    def step(self) -> bool:
+        """One subgoal (with VSR); False when the episode is over."""
+        assert self.loop is not None
+        return self.loop.step()
+
+    def inject(self, kind: str, at_step: int | None = None) -> None:
+        """Arm a failure during the episode (the browser's Inject button)."""
+        from workbench.sim import FAILURES
+
+        FAILURES.get(kind)
+        self.world.arm_failure(kind, at_step)
+        self.log.emit(FailureArmed(failure_kind=kind, at_step=at_step))
+
+    def finish(self, stop_reason: str | None = None) -> dict[str, Any]:
+        """Evaluate the goal, record the end of the episode and write the exports."""
+        if self.result is not None:
+            return self.result
+        st = self.loop.state if self.loop else None
+        completed = bool(st and st.completed)
+        reason = stop_reason or (st.stop_reason if st and st.stop_reason else "stopped")
+        report: GoalReport | None = self.world.evaluate(self.goal) if self.goal is not None else None
+        success = completed and (report.success if report is not None else True)
+        final_state = self.world.object_states(touched_only=True)
+        steps = [
+            {"subgoal": e.subgoal.model_dump(), "success": e.success, "attempt": e.attempt, "reason": e.reason}
+            for e in self.log.events
+            if isinstance(e, SubgoalFinished)
+        ]
+        wall = round(time.perf_counter() - self._t0, 3)
+        self.log.emit(
+            EpisodeFinished(
+                success=success,
+                plan_completed=completed,
+                goal=report,
+                final_state=final_state,
+                replans=st.replans if st else 0,
+                redos=st.redos if st else 0,
+                llm_calls=st.llm_calls if st else 0,
+                tokens=st.tokens if st else 0,
+                steps=len(steps),
+                stop_reason=reason,
+                wall_s=wall,
+            )
+        )
+        self.log.close()
+        write_exports(self.session_dir)
+        plan = st.plan.subgoals if st and st.plan else []
+        self.result = {
+            "success": success,
+            "plan_completed": completed,
+            "stop_reason": reason,
+            "instruction": self.config.instruction,
+            "task_id": self.config.task_id,
+            "qa": [p.model_dump() for p in st.qa] if st else [],
+            "plan": [sg.model_dump() for sg in plan],
+            "plan_versions": st.plan.version if st and st.plan else 0,
+            "steps": steps,
+            "replans": st.replans if st else 0,
+            "redos": st.redos if st else 0,
+            "llm_calls": st.llm_calls if st else 0,
+            "tokens": st.tokens if st else 0,
+            "goal": self.goal.model_dump() if self.goal else None,
+            "goal_conditions": (
+                {"satisfied": report.satisfied, "total": report.total, "conditions": report.conditions}
+                if report is not None
+                else None
+            ),
+            "final_state": [o.model_dump() for o in final_state],
+            "session_dir": str(self.session_dir),
+            "wall_s": wall,
+        }
+        return self.result
+
+    def run(self) -> dict[str, Any]:
+        """Plan and execute to the end; a failing model or unusable output ends it cleanly."""
+        try:
+            self.plan()
+            assert self.loop is not None
+            self.loop.run()
+            return self.finish()
+        except (LLMError, PlanParseError, PromptError) as e:
+            self.log.emit(Notice(level="error", message=str(e)))
+            return self.finish(f"stopped: {e}")
+        except CancelledError:
+            self.log.emit(Notice(level="warning", message="stopped by the person"))
+            return self.finish("stopped by the person")
+
+
+def build_model(cfg: ModelConfig) -> ChatModel:
+    from workbench.llm.registry import make_model
+
+    fields = {
+        "offline": ("chunk_delay_s",),
+        "openai": ("base_url", "model", "vision_model", "temperature", "max_tokens", "stream"),
+        "replay": ("session",),
+    }.get(cfg.provider, ())
+    data = cfg.model_dump(exclude_none=True)
+    options = {k: data[k] for k in fields if k in data}
+    if options.get("chunk_delay_s") == 0.0:
+        options.pop("chunk_delay_s")
+    return make_model(cfg.provider, **options)
