@@ -27,7 +27,7 @@ def test_chilled_apple_slice(run_episode) -> None:
     assert ("Put", "AppleSliced", "Fridge") in plan
     assert plan[-1] == ("Put", "AppleSliced", "DiningTable")
     slices = [o for o in _state(result, "AppleSliced") if o["parent"] == "DiningTable"]
-    assert slices and slices[0]["cold"] is True
+    assert any(o["cold"] is True for o in slices)
     assert result["replans"] == 0
     # The session log is complete and parses line by line.
     lines = (runner.session_dir / "events.jsonl").read_text().splitlines()

@@ -7,6 +7,7 @@ the exports. The browser drives the same runner step by step; ``run`` drives it 
 
 from __future__ import annotations
 
+import random
 import re
 import threading
 import time
@@ -70,6 +71,8 @@ class EpisodeConfig(BaseModel):
     variant: str = "socratic"
     model: ModelConfig = Field(default_factory=ModelConfig)
     inject: list[str] = Field(default_factory=list)
+    inject_rate: float = Field(default=0.0, ge=0.0, le=1.0)
+    """Probability of arming a random registered failure before each subgoal (seeded)."""
     max_retries: int = 2
     max_replans: int = 8
     max_steps: int = 80
@@ -114,6 +117,7 @@ class _PlannerEnv:
 
     def execute(self, subgoal: Subgoal, index: int, attempt: int, plan_version: int) -> StepView:
         r = self.runner
+        r._maybe_inject()
         r.log.emit(SubgoalStarted(index=index, subgoal=subgoal, plan_version=plan_version, attempt=attempt))
         t0 = time.perf_counter()
         outcome = r.world.execute(subgoal, on_motion=r._on_motion if r.log.has_subscribers else None)
@@ -183,6 +187,7 @@ class EpisodeRunner:
         self.result: dict[str, Any] | None = None
         self._t0 = time.perf_counter()
         self._started = False
+        self._rng = random.Random(f"inject:{config.seed}:{config.instruction}")
 
     def _check_failure_kinds(self, world: World) -> None:
         from workbench.sim import FAILURES
@@ -247,6 +252,16 @@ class EpisodeRunner:
         """One subgoal (with VSR); False when the episode is over."""
         assert self.loop is not None
         return self.loop.step()
+
+    def _maybe_inject(self) -> None:
+        rate = self.config.inject_rate
+        if rate <= 0.0 or self._rng.random() >= rate:
+            return
+        from workbench.sim import FAILURES
+
+        kinds = [k for k in FAILURES.keys() if k in self.world.failure_kinds()]
+        if kinds:
+            self.inject(self._rng.choice(kinds))
 
     def inject(self, kind: str, at_step: int | None = None) -> None:
         """Arm a failure during the episode (the browser's Inject button)."""

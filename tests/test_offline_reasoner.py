@@ -1,0 +1,686 @@
+"""The offline reasoner: language understanding, plans, self-QA, vision calls, re-planning and
+the chat-model protocol (streaming, cancel, determinism, usage)."""
+
+from __future__ import annotations
+
+import json
+import re
+import threading
+from pathlib import Path
+
+import pytest
+
+from workbench.core.errors import CancelledError
+from workbench.core.types import Detection, Subgoal
+from workbench.llm.offline import (
+    OfflineReasoner,
+    build_plan,
+    interpret,
+    parse_plan,
+    read_qa,
+    write_std,
+)
+from workbench.llm.offline.affordances import ALFRED_TYPES
+from workbench.llm.protocol import ChatRequest, ImagePart, Message, TextPart
+
+VOCAB = list(ALFRED_TYPES)
+OBJECTS = ", ".join(VOCAB)
+ACTIONS = "Pickup, Put, Open, Close, ToggleOn, ToggleOff, Slice"
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
+
+
+def request(
+    template: str,
+    purpose: str | None = None,
+    images: list[list[Detection]] | None = None,
+    **inputs: str,
+) -> ChatRequest:
+    content: list[TextPart | ImagePart] = [TextPart(text=f"{template}: {inputs}")]
+    for dets in images or []:
+        content.append(ImagePart(jpeg_b64="", detections=dets))
+    return ChatRequest(
+        purpose=purpose or template,
+        template=template,
+        template_hash="test",
+        messages=[Message(role="user", content=content)],
+        inputs=inputs,
+        vision=bool(images),
+    )
+
+
+def det(type_: str, **attributes: bool) -> Detection:
+    return Detection(
+        type=type_, instance=f"{type_}_1", bbox=(0, 0, 20, 20), pixels=400, attributes=attributes
+    )
+
+
+def plan_for(reasoner: OfflineReasoner, instruction: str, objects: str = OBJECTS) -> list[Subgoal]:
+    common = {"instruction": instruction, "actions": ACTIONS, "objects": objects, "rules": "(none)"}
+    qa = reasoner.generate(request("std", **common)).text
+    return parse_plan(reasoner.generate(request("tp", qa=qa, **common)).text)
+
+
+@pytest.fixture(scope="module")
+def reasoner() -> OfflineReasoner:
+    return OfflineReasoner()
+
+
+# -- language understanding -----------------------------------------------------------------
+# (instruction, task type, target, sliced, container, destination or lamp) — sentences written
+# for this test, not taken from the dataset.
+READINGS = [
+    (
+        "Warm up a mug in the microwave and set it on the counter.",
+        "Heat",
+        "Mug",
+        False,
+        "",
+        "CounterTop",
+    ),
+    (
+        "Microwave the potato, then leave it on the kitchen table.",
+        "Heat",
+        "Potato",
+        False,
+        "",
+        "DiningTable",
+    ),
+    ("Put a hot slice of bread on the countertop.", "Heat", "Bread", True, "", "CounterTop"),
+    ("cook an egg and put it in the fridge", "Heat", "Egg", False, "", "Fridge"),
+    (
+        "Refrigerate a tomato, then place it on the dining table.",
+        "Cool",
+        "Tomato",
+        False,
+        "",
+        "DiningTable",
+    ),
+    ("Set a chilled bottle on the shelf", "Cool", "WineBottle", False, "", "Shelf"),
+    ("Chill the pan and return it to the stove.", "Cool", "Pan", False, "", "StoveBurner"),
+    (
+        "Put the egg in the fridge to cool it, then put it on the counter",
+        "Cool",
+        "Egg",
+        False,
+        "",
+        "CounterTop",
+    ),
+    ("Rinse off a plate and put it in the cupboard.", "Clean", "Plate", False, "", "Cabinet"),
+    ("After washing the pot, set it on the stove burner", "Clean", "Pot", False, "", "StoveBurner"),
+    (
+        "Wash a cup in the sink and put it in the coffee maker",
+        "Clean",
+        "Mug",
+        False,
+        "",
+        "CoffeeMachine",
+    ),
+    (
+        "Cut a loaf of bread and put a piece on the side table.",
+        "Pick",
+        "Bread",
+        True,
+        "",
+        "SideTable",
+    ),
+    (
+        "Look at the alarm clock under the desk lamp.",
+        "Examine",
+        "AlarmClock",
+        False,
+        "",
+        "DeskLamp",
+    ),
+    ("Hold the book while switching on the floor lamp", "Examine", "Book", False, "", "FloorLamp"),
+    ("Turn the light on while holding a cell phone", "Examine", "CellPhone", False, "", "DeskLamp"),
+    ("Move both pencils to the desk.", "Pick Two", "Pencil", False, "", "Desk"),
+    ("Put a pair of candles on the toilet tank", "Pick Two", "Candle", False, "", "Toilet"),
+    ("Carry two remotes over to the armchair", "Pick Two", "RemoteControl", False, "", "ArmChair"),
+    ("Put a pencil in a mug and the mug on the desk.", "Stack", "Pencil", False, "Mug", "Desk"),
+    ("carry the spoon in the pot to the table", "Stack", "Spoon", False, "Pot", "DiningTable"),
+    (
+        "Place a bowl holding a key chain on the dresser",
+        "Stack",
+        "KeyChain",
+        False,
+        "Bowl",
+        "Dresser",
+    ),
+    (
+        "Set a plate with a slice of tomato on it on the counter",
+        "Stack",
+        "Tomato",
+        True,
+        "Plate",
+        "CounterTop",
+    ),
+    ("Take the mug in the sink to the coffee maker.", "Pick", "Mug", False, "", "CoffeeMachine"),
+    ("Bring the apple from the fridge to the counter.", "Pick", "Apple", False, "", "CounterTop"),
+    ("Toss the newspaper into the trash", "Pick", "Newspaper", False, "", "GarbageCan"),
+    ("Put the phone on the couch", "Pick", "CellPhone", False, "", "Sofa"),
+    ("Drop the keys on the night stand", "Pick", "KeyChain", False, "", "SideTable"),
+    ("Plcae the spatual in the drawr", "Pick", "Spatula", False, "", "Drawer"),
+    ("Put a chiled tomatoe on the tabel", "Cool", "Tomato", False, "", "DiningTable"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "sliced", "mrecep", "place"),
+    READINGS,
+    ids=[r[0][:40] for r in READINGS],
+)
+def test_interpret_reads_paraphrases(
+    text: str, task: str, target: str, sliced: bool, mrecep: str, place: str
+) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.object_sliced, a.mrecep_target) == (
+        task,
+        target,
+        sliced,
+        mrecep,
+    ), a.cues
+    assert (a.toggle_target if task == "Examine" else a.parent_target) == place, a.cues
+
+
+def test_grounding_follows_the_scene_vocabulary() -> None:
+    only_floor = ["Pillow", "FloorLamp", "Sofa"]
+    assert interpret("look at the pillow under the lamp", only_floor).toggle_target == "FloorLamp"
+    butter = ["ButterKnife", "Apple", "CounterTop", "Drawer", "Faucet", "SinkBasin"]
+    a = interpret("rinse the knife and put it in the drawer", butter)
+    assert (a.task_type, a.object_target, a.parent_target) == ("Clean", "ButterKnife", "Drawer")
+    side = ["Book", "SideTable", "Bed"]
+    assert interpret("put the book on the table", side).parent_target == "SideTable"
+    # a type the scene lacks is kept as the best guess (the planner flags it)
+    assert interpret("put the vase on the shelf", ["Shelf"]).object_target == "Vase"
+
+
+def test_interpret_records_its_evidence() -> None:
+    a = interpret("Put the mug in the sink on the counter", VOCAB)
+    assert a.parent_target == "CounterTop"
+    assert any("names where it is now" in c for c in a.cues)
+    assert {m.type for m in a.mentions} >= {"Mug", "SinkBasin", "CounterTop"}
+
+
+# -- self-QA and plans ------------------------------------------------------------------------
+def test_std_gives_numbered_question_answer_pairs(reasoner: OfflineReasoner) -> None:
+    text = reasoner.generate(
+        request(
+            "std",
+            instruction="Put a chilled apple slice on the dining table",
+            actions=ACTIONS,
+            objects=OBJECTS,
+            rules="",
+        )
+    ).text
+    qs = re.findall(r"^Q(\d+): .+$", text, re.M)
+    ans = re.findall(r"^A(\d+): .+$", text, re.M)
+    assert len(qs) >= 3 and qs == ans
+    assert "Knife" in text and "Fridge" in text and "DiningTable" in text
+
+
+def test_chilled_apple_slice_plan(reasoner: OfflineReasoner) -> None:
+    plan = [str(s) for s in plan_for(reasoner, "Put a chilled apple slice on the dining table")]
+    assert plan[:2] == ["Pickup(Knife)", "Slice(Apple)"]
+    knife_down = next(i for i, s in enumerate(plan) if s.startswith("Put(Knife"))
+    cool = plan.index("Pickup(AppleSliced)", knife_down) + 1
+    assert plan[cool : cool + 6] == [
+        "Open(Fridge)",
+        "Put(AppleSliced, Fridge)",
+        "Close(Fridge)",
+        "Open(Fridge)",
+        "Pickup(AppleSliced)",
+        "Close(Fridge)",
+    ]
+    assert plan[-1] == "Put(AppleSliced, DiningTable)"
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        (
+            "Heat an egg and put it on the counter",
+            "Pickup(Egg) Open(Microwave) Put(Egg, Microwave) Close(Microwave) ToggleOn(Microwave) ToggleOff(Microwave) Open(Microwave) Pickup(Egg) Close(Microwave) Put(Egg, CounterTop)",
+        ),
+        (
+            "Put a rinsed spatula in the drawer",
+            "Pickup(Spatula) Put(Spatula, SinkBasin) ToggleOn(Faucet) ToggleOff(Faucet) Pickup(Spatula) Open(Drawer) Put(Spatula, Drawer) Close(Drawer)",
+        ),
+        (
+            "Examine the remote control by the light of the floor lamp",
+            "Pickup(RemoteControl) ToggleOn(FloorLamp)",
+        ),
+        (
+            "Put a watch in a bowl and the bowl on the shelf",
+            "Pickup(Watch) Put(Watch, Bowl) Pickup(Bowl) Put(Bowl, Shelf)",
+        ),
+        (
+            "Put two spray bottles in the cabinet",
+            "Pickup(SprayBottle) Open(Cabinet) Put(SprayBottle, Cabinet) Close(Cabinet) Pickup(SprayBottle) Open(Cabinet) Put(SprayBottle, Cabinet) Close(Cabinet)",
+        ),
+    ],
+)
+def test_plans_follow_the_expert_skeletons(
+    reasoner: OfflineReasoner, text: str, expected: str
+) -> None:
+    assert " ".join(str(s) for s in plan_for(reasoner, text)) == expected
+
+
+def test_tp_follows_the_self_qa(reasoner: OfflineReasoner) -> None:
+    instruction = "Put a mug on the desk"
+    a = interpret(instruction, VOCAB)
+    qa = write_std(a, VOCAB).replace("On the Desk.", "On the Shelf.")
+    assert read_qa(qa, instruction, VOCAB).parent_target == "Shelf"
+    plan = parse_plan(
+        reasoner.generate(
+            request(
+                "tp", instruction=instruction, qa=qa, actions=ACTIONS, objects=OBJECTS, rules=""
+            )
+        ).text
+    )
+    assert str(plan[-1]) == "Put(Mug, Shelf)"
+
+
+def test_cot_and_no_std_variants(reasoner: OfflineReasoner) -> None:
+    common = {
+        "instruction": "Place a cooked potato slice in the sink",
+        "actions": ACTIONS,
+        "objects": OBJECTS,
+        "rules": "",
+    }
+    cot = reasoner.generate(request("cot", purpose="std", **common)).text
+    assert "step by step" in cot and not re.search(r"^Q\d+:", cot, re.M)
+    with_cot = parse_plan(reasoner.generate(request("tp", qa=cot, **common)).text)
+    no_std = parse_plan(reasoner.generate(request("tp_nostd", purpose="tp", **common)).text)
+    assert with_cot == no_std and str(no_std[-1]) == "Put(PotatoSliced, SinkBasin)"
+
+
+# -- validity ---------------------------------------------------------------------------------
+def validity(
+    reasoner: OfflineReasoner, subgoal: str, held: str, dets: list[Detection]
+) -> dict[str, str]:
+    text = reasoner.generate(
+        request("validity", images=[dets], instruction="x", subgoal=subgoal, held=held)
+    ).text
+    lines = text.splitlines()
+    assert [ln.split(":")[0] for ln in lines] == [
+        "Target visible",
+        "Action feasible",
+        "Verdict",
+        "Reason",
+    ]
+    return {k.strip(): v.strip() for k, v in (ln.split(":", 1) for ln in lines)}
+
+
+@pytest.mark.parametrize(
+    ("subgoal", "held", "dets", "visible", "verdict"),
+    [
+        ("Pickup(Apple)", "nothing", [det("Apple"), det("CounterTop")], "yes", "valid"),
+        ("Pickup(Apple)", "nothing", [det("CounterTop")], "no", "invalid"),
+        (
+            "Put(AppleSliced, Fridge)",
+            "AppleSliced",
+            [det("Fridge", open=False), det("AppleSliced", held=True)],
+            "yes",
+            "invalid",
+        ),
+        (
+            "Put(AppleSliced, Fridge)",
+            "AppleSliced",
+            [det("Fridge", open=True), det("AppleSliced", held=True)],
+            "yes",
+            "valid",
+        ),
+        ("Put(AppleSliced, DiningTable)", "AppleSliced", [det("DiningTable")], "yes", "invalid"),
+        ("Put(Mug, Desk)", "Mug", [det("Desk"), det("Pen", held=True)], "yes", "invalid"),
+        ("Slice(Apple)", "nothing", [det("Apple"), det("Knife")], "yes", "invalid"),
+        ("Slice(Apple)", "Knife", [det("Apple"), det("Knife", held=True)], "yes", "valid"),
+        (
+            "ToggleOn(DeskLamp)",
+            "Book",
+            [det("DeskLamp", on=True), det("Book", held=True)],
+            "yes",
+            "invalid",
+        ),
+        ("Open(Fridge)", "nothing", [det("Fridge", open=True)], "yes", "invalid"),
+        ("Pickup(Apple)", "Mug", [det("Apple"), det("Mug", held=True)], "yes", "invalid"),
+        ("Pickup(DeskLamp)", "nothing", [det("DeskLamp", on=False)], "yes", "invalid"),
+        ("Pickup(SideTable)", "nothing", [det("SideTable")], "yes", "invalid"),
+        (
+            "ToggleOn(Microwave)",
+            "nothing",
+            [det("Microwave", open=True, on=False)],
+            "yes",
+            "invalid",
+        ),
+    ],
+)
+def test_validity_from_detections(
+    reasoner: OfflineReasoner,
+    subgoal: str,
+    held: str,
+    dets: list[Detection],
+    visible: str,
+    verdict: str,
+) -> None:
+    v = validity(reasoner, subgoal, held, dets)
+    assert (v["Target visible"], v["Verdict"]) == (visible, verdict), v["Reason"]
+    assert v["Action feasible"] == ("yes" if verdict == "valid" else v["Action feasible"])
+
+
+# -- feedback and re-planning -----------------------------------------------------------------
+FEEDBACK_CASES = [
+    (
+        "Pickup(Apple)",
+        "nothing",
+        [det("Fridge", open=False), det("CounterTop")],
+        ["Insert Open(Fridge) before Pickup(Apple).", "Insert Close(Fridge) after Pickup(Apple)."],
+    ),
+    (
+        "Put(AppleSliced, Fridge)",
+        "AppleSliced",
+        [det("Fridge", open=False), det("AppleSliced", held=True)],
+        ["Insert Open(Fridge) before Put(AppleSliced, Fridge)."],
+    ),
+    (
+        "Put(AppleSliced, DiningTable)",
+        "AppleSliced",
+        [det("DiningTable")],
+        ["Insert Pickup(AppleSliced) before Put(AppleSliced, DiningTable)."],
+    ),
+    (
+        "Pickup(Apple)",
+        "Mug",
+        [det("Apple"), det("Mug", held=True), det("CounterTop")],
+        ["Insert Put(Mug, CounterTop) before Pickup(Apple)."],
+    ),
+    ("Slice(Apple)", "nothing", [det("Apple")], ["Insert Pickup(Knife) before Slice(Apple)."]),
+    (
+        "Pickup(DeskLamp)",
+        "nothing",
+        [det("DeskLamp", on=False)],
+        ["Replace Pickup(DeskLamp) with ToggleOn(DeskLamp)."],
+    ),
+    ("Open(Fridge)", "nothing", [det("Fridge", open=True)], ["Skip Open(Fridge)."]),
+    (
+        "ToggleOn(Microwave)",
+        "nothing",
+        [det("Microwave", on=True, open=False)],
+        ["Skip ToggleOn(Microwave)."],
+    ),
+    ("Pickup(Apple)", "nothing", [det("CounterTop")], ["Retry Pickup(Apple)."]),
+    (
+        "Put(Knife, Fridge)",
+        "Knife",
+        [det("Fridge", open=True), det("Knife", held=True), det("CounterTop")],
+        ["Replace Put(Knife, Fridge) with Put(Knife, CounterTop)."],
+    ),
+    (
+        "Put(Fork, Cup)",
+        "Fork",
+        [det("Cabinet", open=False), det("Fork", held=True)],
+        ["Insert Open(Cabinet) before Put(Fork, Cup).", "Insert Close(Cabinet) after Pickup(Cup)."],
+    ),
+    (
+        "Put(Mug, CoffeeMachine)",
+        "Mug",
+        [
+            det("CoffeeMachine"),
+            det("Mug", held=True),
+            Detection(type="Mug", instance="Mug_2", bbox=(5, 5, 10, 10), pixels=25),
+            det("CounterTop"),
+        ],
+        [
+            "Insert Put(Mug, CounterTop), Pickup(Mug), Put(Mug, CounterTop), Pickup(Mug) before Put(Mug, CoffeeMachine)."
+        ],
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("subgoal", "held", "dets", "edits"),
+    FEEDBACK_CASES,
+    ids=[f"{c[0]}-{i}" for i, c in enumerate(FEEDBACK_CASES)],
+)
+def test_feedback_names_canonical_edits(
+    reasoner: OfflineReasoner, subgoal: str, held: str, dets: list[Detection], edits: list[str]
+) -> None:
+    v = reasoner.generate(
+        request("validity", images=[dets], instruction="x", subgoal=subgoal, held=held)
+    ).text
+    f = reasoner.generate(
+        request(
+            "feedback",
+            images=[dets],
+            instruction="x",
+            subgoal=subgoal,
+            held=held,
+            validity=v,
+            actions=ACTIONS,
+        )
+    ).text
+    assert (
+        f.startswith("Q1: What went wrong?\nA1: ")
+        and "\nQ2: What should the robot do instead?\nA2: " in f
+    )
+    for e in edits:
+        assert e in f
+
+
+PLAN = "\n".join(
+    f"{i}. {s}"
+    for i, s in enumerate(
+        [
+            "Pickup(Knife)",
+            "Slice(Apple)",
+            "Put(Knife, CounterTop)",
+            "Pickup(AppleSliced)",
+            "Put(AppleSliced, Fridge)",
+            "Close(Fridge)",
+            "Put(AppleSliced, DiningTable)",
+        ],
+        start=1,
+    )
+)
+
+
+def replan(
+    reasoner: OfflineReasoner,
+    failed_index: int,
+    subgoal: str,
+    feedback: str,
+    observed: str = "Fridge, CounterTop",
+) -> list[str]:
+    text = reasoner.generate(
+        request(
+            "replan",
+            instruction="x",
+            plan=PLAN,
+            completed="(none)",
+            failed_index=str(failed_index),
+            subgoal=subgoal,
+            validity="",
+            feedback=feedback,
+            observed=observed,
+            actions=ACTIONS,
+            objects=OBJECTS,
+            rules="",
+        )
+    ).text
+    lines = text.splitlines()
+    assert all(
+        re.fullmatch(rf"{i}\. [A-Za-z]+\([A-Za-z]+(, [A-Za-z]+)?\)", ln)
+        for i, ln in enumerate(lines, 1)
+    ), text
+    return [ln.split(". ", 1)[1] for ln in lines]
+
+
+def fb(a2: str) -> str:
+    return f"Q1: What went wrong?\nA1: Something.\nQ2: What should the robot do instead?\nA2: {a2}"
+
+
+def test_replan_applies_insert_before(reasoner: OfflineReasoner) -> None:
+    out = replan(
+        reasoner,
+        5,
+        "Put(AppleSliced, Fridge)",
+        fb("Insert Open(Fridge) before Put(AppleSliced, Fridge)."),
+    )
+    assert out == [
+        "Open(Fridge)",
+        "Put(AppleSliced, Fridge)",
+        "Close(Fridge)",
+        "Put(AppleSliced, DiningTable)",
+    ]
+
+
+def test_replan_open_and_close_around_a_hidden_object(reasoner: OfflineReasoner) -> None:
+    out = replan(
+        reasoner,
+        1,
+        "Pickup(Knife)",
+        fb("Insert Open(Drawer) before Pickup(Knife). Insert Close(Drawer) after Pickup(Knife)."),
+    )
+    assert out[:4] == ["Open(Drawer)", "Pickup(Knife)", "Close(Drawer)", "Slice(Apple)"]
+
+
+def test_replan_replace_skip_retry_and_no_edit(reasoner: OfflineReasoner) -> None:
+    assert (
+        replan(reasoner, 6, "Close(Fridge)", fb("Skip Close(Fridge)."))[0]
+        == "Put(AppleSliced, DiningTable)"
+    )
+    assert (
+        replan(reasoner, 2, "Slice(Apple)", fb("Replace Slice(Apple) with Pickup(Apple)."))[0]
+        == "Pickup(Apple)"
+    )
+    unchanged = ["Put(AppleSliced, Fridge)", "Close(Fridge)", "Put(AppleSliced, DiningTable)"]
+    assert (
+        replan(reasoner, 5, "Put(AppleSliced, Fridge)", fb("Retry Put(AppleSliced, Fridge)."))
+        == unchanged
+    )
+    assert replan(reasoner, 5, "Put(AppleSliced, Fridge)", fb("I am not sure.")) == unchanged
+
+
+def test_replan_looks_inside_an_observed_container_for_an_unseen_object(
+    reasoner: OfflineReasoner,
+) -> None:
+    retry = fb("Retry Pickup(Knife). Another Knife may be elsewhere in the room.")
+    assert replan(reasoner, 1, "Pickup(Knife)", retry, observed="CounterTop, Drawer, Cabinet")[
+        :3
+    ] == ["Open(Drawer)", "Pickup(Knife)", "Close(Drawer)"]
+    assert (
+        replan(reasoner, 1, "Pickup(Knife)", retry, observed="CounterTop, Knife")[0]
+        == "Pickup(Knife)"
+    )
+
+
+def test_replan_prefers_observed_set_down_places(reasoner: OfflineReasoner) -> None:
+    out = replan(
+        reasoner,
+        4,
+        "Pickup(AppleSliced)",
+        fb("Insert Put(Mug, CounterTop) before Pickup(AppleSliced)."),
+        observed="DiningTable, Mug",
+    )
+    assert out[0] == "Put(Mug, DiningTable)"
+
+
+def test_vision_loop_end_to_end(reasoner: OfflineReasoner) -> None:
+    """validity → feedback → replan on one failure: the fridge door is shut."""
+    dets = [det("Fridge", open=False), det("AppleSliced", held=True)]
+    sg = "Put(AppleSliced, Fridge)"
+    v = reasoner.generate(
+        request("validity", images=[dets], instruction="x", subgoal=sg, held="AppleSliced")
+    ).text
+    f = reasoner.generate(
+        request(
+            "feedback",
+            images=[dets],
+            instruction="x",
+            subgoal=sg,
+            held="AppleSliced",
+            validity=v,
+            actions=ACTIONS,
+        )
+    ).text
+    assert replan(reasoner, 5, sg, f)[:2] == ["Open(Fridge)", sg]
+
+
+# -- the chat-model protocol --------------------------------------------------------------------
+def test_streaming_determinism_and_usage() -> None:
+    r = OfflineReasoner()
+    req = request(
+        "std",
+        instruction="Put two spoons in the drawer",
+        actions=ACTIONS,
+        objects=OBJECTS,
+        rules="",
+    )
+    pieces: list[str] = []
+    c1 = r.generate(req, on_chunk=pieces.append)
+    c2 = OfflineReasoner().generate(req)
+    assert "".join(pieces) == c1.text == c2.text
+    assert len(pieces) > 5 and all(len(p.split()) <= 3 for p in pieces)
+    assert c1.usage.estimated and c1.usage.prompt_tokens > 0 and c1.usage.completion_tokens > 0
+    assert c1.model == "offline/socratic-rules-v1" and c1.latency_s >= 0
+    assert r.config()["provider"] == "offline"
+
+
+def test_cancel_raises() -> None:
+    r = OfflineReasoner()
+    req = request(
+        "std", instruction="Put a mug on the desk", actions=ACTIONS, objects=OBJECTS, rules=""
+    )
+    stop = threading.Event()
+    stop.set()
+    with pytest.raises(CancelledError):
+        r.generate(req, cancel=stop)
+    stop = threading.Event()
+    with pytest.raises(CancelledError):
+        r.generate(req, on_chunk=lambda _piece: stop.set(), cancel=stop)
+
+
+def test_knife_habit_is_configurable() -> None:
+    text = "Put a chilled apple slice on the dining table"
+    feasible = [str(s) for s in plan_for(OfflineReasoner(), text)]
+    expert = [str(s) for s in plan_for(OfflineReasoner(knife_habit="expert"), text)]
+    assert "Put(Knife, DiningTable)" in feasible and "Put(Knife, Fridge)" in expert
+    assert OfflineReasoner(knife_habit="expert").config()["knife_habit"] == "expert"
+    with pytest.raises(ValueError):
+        OfflineReasoner(knife_habit="anywhere")
+
+
+def test_unknown_template_gets_a_clear_answer() -> None:
+    text = OfflineReasoner().generate(request("haiku", purpose="poetry", topic="rain")).text
+    assert text.startswith("I cannot answer this prompt")
+    by_purpose = (
+        OfflineReasoner()
+        .generate(
+            request("std_v2", purpose="std", instruction="Put a mug on the desk", objects=OBJECTS)
+        )
+        .text
+    )
+    assert by_purpose.startswith("Q1:")
+
+
+# -- accuracy on real annotations ---------------------------------------------------------------
+@pytest.mark.skipif(not DATA.exists(), reason=f"ALFRED annotations not found at {DATA}")
+def test_valid_seen_slice_accuracy(reasoner: OfflineReasoner) -> None:
+    """A fixed 60-record slice of valid_seen: static plans (std → tp) against the expert's.
+
+    The full split measures about 0.58 exact; this slice 0.58 (35 of 60).
+    """
+    records = [json.loads(line) for line in DATA.read_text().splitlines() if line.strip()][::13][
+        :60
+    ]
+    hits = 0
+    for rec in records:
+        plan = plan_for(reasoner, rec["instruction"])
+        hits += [s.as_triple() for s in plan] == [tuple(x) for x in rec["expert_subgoals"]]
+    assert hits / len(records) >= 0.5
+
+
+def test_plan_helper_matches_build_plan() -> None:
+    a = interpret("Put a heated apple on the table", VOCAB)
+    assert build_plan(a, VOCAB)[-1] == Subgoal(
+        action="Put", object="Apple", receptacle="DiningTable"
+    )

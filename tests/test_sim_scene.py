@@ -1,0 +1,167 @@
+"""Scene files: every scene loads; a broken file is a SceneFileError naming the field."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from workbench.core.errors import ConfigError, SceneFileError
+from workbench.sim import SCENES, load_scene_file, load_world, rules, scenes_dir
+from workbench.sim.scene_schema import DEFAULT_MODELS
+
+SCENE_FILES = sorted(p for p in scenes_dir().glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SCENE_FILES, ids=lambda p: p.name)
+def test_every_scene_file_loads(path: Path) -> None:
+    spec = load_scene_file(path)
+    if not path.name.startswith("_"):
+        assert spec.id == path.stem
+    assert spec.furniture and spec.objects and spec.rules
+
+
+@pytest.mark.parametrize("scene_id", SCENES.keys())
+def test_every_registered_scene_has_a_file(scene_id: str) -> None:
+    assert (scenes_dir() / f"{SCENES.get(scene_id).file}.yaml").is_file()
+
+
+def test_kitchen_contents() -> None:
+    spec = load_scene_file(scenes_dir() / "kitchen-v1.yaml")
+    ftypes = [f.type for f in spec.furniture]
+    for t in (
+        "Fridge",
+        "Microwave",
+        "Sink",
+        "SinkBasin",
+        "Faucet",
+        "DiningTable",
+        "CoffeeMachine",
+        "GarbageCan",
+        "SideTable",
+        "DeskLamp",
+        "Shelf",
+    ):
+        assert t in ftypes, t
+    assert (
+        ftypes.count("StoveBurner") >= 2
+        and ftypes.count("Cabinet") >= 2
+        and ftypes.count("CounterTop") >= 2
+    )
+    assert ftypes.count("Drawer") >= 1
+    fridge = next(f for f in spec.furniture if f.type == "Fridge")
+    assert fridge.articulation.joint == "revolute" and len(fridge.shelves) >= 2
+    assert next(f for f in spec.furniture if f.type == "Drawer").articulation.joint == "prismatic"
+    otypes = [o.type for o in spec.objects]
+    assert len(set(otypes)) >= 20
+    for t in ("Apple", "Potato", "Mug", "Fork", "Spoon", "SaltShaker"):
+        assert otypes.count(t) >= 2, t
+    for o in spec.objects:
+        assert rules.is_pickupable(o.type)
+    assert all(t in rules.SCENE_TYPES for t in ftypes)
+
+
+def _write(tmp_path: Path, data: dict) -> Path:
+    p = tmp_path / "broken.yaml"
+    p.write_text(yaml.safe_dump(data), encoding="utf-8")
+    return p
+
+
+@pytest.fixture
+def base_data() -> dict:
+    return yaml.safe_load((scenes_dir() / "kitchen-v1.yaml").read_text())
+
+
+@pytest.mark.parametrize(
+    ("mutate", "needles"),
+    [
+        (
+            lambda d: d["room"].update(colour=[1, 1, 1]),
+            ["room.colour", "unknown field", "wall_height"],
+        ),
+        (
+            lambda d: d["furniture"][0]["articulation"].update(joint="hinged"),
+            ["furniture[0].articulation.joint", "'revolute' or 'prismatic'"],
+        ),
+        (lambda d: d["furniture"][0].update(model="igloo"), ["furniture[0].model", "'cabinet'"]),
+        (
+            lambda d: d["objects"][0].update(candidates=["Fridge_9"]),
+            ["objects[0].candidates[0]", "Fridge_9"],
+        ),
+        (
+            lambda d: d["objects"][0].update(candidates=["Cabinet_1"]),
+            ["objects[0].candidates[0]", "does not accept Apple"],
+        ),
+        (lambda d: d["objects"][1].update(id="Apple_1"), ["objects[1].id", "duplicate"]),
+        (
+            lambda d: d["furniture"][0].pop("articulation"),
+            ["furniture[0].articulation", "openable"],
+        ),
+        (lambda d: d["objects"][0].update(type="Banana"), ["objects[0].type", "Banana"]),
+        (lambda d: d["objects"][0].update(type="Unicorn"), ["objects[0].type", "Unicorn"]),
+        (lambda d: d.pop("room"), ["room", "missing"]),
+        (lambda d: d["furniture"][0].update(size=[0.8, -1, 1.8]), ["furniture[0].size"]),
+        (
+            lambda d: d["randomisation"]["agent_start"].update(x=[3, 1]),
+            ["agent_start.x", "low end"],
+        ),
+        (lambda d: d["objects"][0].update(weights=[1]), ["objects[0].weights"]),
+    ],
+)
+def test_broken_scene_names_the_field(
+    tmp_path: Path, base_data: dict, mutate, needles: list[str]
+) -> None:
+    mutate(base_data)
+    path = _write(tmp_path, base_data)
+    with pytest.raises(SceneFileError) as err:
+        load_scene_file(path)
+    msg = str(err.value)
+    assert str(path) in msg
+    for n in needles:
+        assert n in msg, (n, msg)
+
+
+def test_object_type_without_a_model_is_a_scene_error(tmp_path: Path, base_data: dict) -> None:
+    base_data["objects"][0].update(type="Vase", candidates=["DiningTable_1"])
+    path = _write(tmp_path, base_data)
+    from workbench.sim.world import KitchenWorld
+
+    with pytest.raises(SceneFileError, match=r"objects\[0\]\.type.*no model for 'Vase'"):
+        KitchenWorld(load_scene_file(path))
+
+
+def test_bad_yaml_names_the_line(tmp_path: Path) -> None:
+    p = tmp_path / "bad.yaml"
+    p.write_text("id: x\nroom: [1, 2\n", encoding="utf-8")
+    with pytest.raises(SceneFileError, match="line"):
+        load_scene_file(p)
+
+
+def test_yaml_on_key_is_not_a_boolean() -> None:
+    text = (scenes_dir() / "_template.yaml").read_text(encoding="utf-8")
+    assert "initial: {open: false, on: false}" in text
+    spec = load_scene_file(scenes_dir() / "_template.yaml")
+    assert spec.furniture[0].initial.on is False and spec.furniture[0].initial.open is False
+
+
+def test_unknown_scene_id_is_a_config_error() -> None:
+    with pytest.raises(ConfigError, match="kitchen-v1"):
+        load_world("no-such-scene")
+
+
+def test_scenes_dir_env_override(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, base_data: dict
+) -> None:
+    monkeypatch.setenv("WORKBENCH_SCENES_DIR", str(tmp_path))
+    assert scenes_dir() == tmp_path
+    base_data["id"] = "other-id"
+    (tmp_path / "kitchen-v1.yaml").write_text(yaml.safe_dump(base_data), encoding="utf-8")
+    with pytest.raises(SceneFileError, match="does not match"):
+        load_world("kitchen-v1")
+
+
+def test_default_models_cover_kitchen_types() -> None:
+    spec = load_scene_file(scenes_dir() / "kitchen-v1.yaml")
+    for f in spec.furniture:
+        assert f.model == DEFAULT_MODELS[f.type]

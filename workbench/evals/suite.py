@@ -1,0 +1,162 @@
+"""Closed-loop evaluation: every task of a scene's suite through the full loop; SR and GC.
+
+SR is the fraction of episodes whose goal conditions all hold at the end; GC is micro-averaged
+as ALFRED does (satisfied conditions over all episodes divided by all conditions). Episodes are
+independent and seeded (placements, injected failures), so the report is the same whatever the
+executor or worker count. Worker processes each build their own world once and reset it per task.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from workbench.evals.metrics import exact_match
+from workbench.evals.suites import Task, suite_tasks
+
+
+@dataclass(frozen=True)
+class SuiteEvalConfig:
+    suite: str = "kitchen-v1"
+    variant: str = "socratic"
+    model: dict[str, Any] | None = None
+    seed: int = 0
+    """Added to each task's own seed."""
+    inject_rate: float = 0.0
+    prompts_dir: str | None = None
+    sessions_dir: str | None = None
+    """Keep each episode's session here; temporary (and discarded) when omitted."""
+
+
+_WORKER: dict[str, Any] = {}
+
+
+def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
+    from workbench.session.runner import ModelConfig, build_model
+    from workbench.sim import load_world
+
+    key = f"world:{scene}"
+    if key not in _WORKER:
+        _WORKER[key] = load_world(scene)
+    if "model" not in _WORKER:
+        _WORKER["model"] = build_model(ModelConfig(**(cfg.model or {})))
+    return _WORKER
+
+
+def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
+    """One episode; returns its row for the report."""
+    from workbench.cli import stdout_to_stderr
+    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+
+    env = _setup(cfg, task.scene)
+    ecfg = EpisodeConfig(
+        scene=task.scene,
+        seed=task.seed + cfg.seed,
+        instruction=task.instruction,
+        task_id=task.id,
+        goal=task.goal,
+        variant=cfg.variant,
+        inject_rate=cfg.inject_rate,
+        prompts_dir=cfg.prompts_dir,
+    )
+    with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
+        root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
+        runner = EpisodeRunner(ecfg, world=env[f"world:{task.scene}"], model=env["model"], session_dir=root / task.id)
+        result = runner.run()
+    gc = result["goal_conditions"] or {"satisfied": 0, "total": 0}
+    expert = getattr(task, "expert", None)
+    predicted_v1 = next((e.plan.subgoals for e in runner.log.events if e.kind == "plan"), [])
+    return {
+        "id": task.id,
+        "task_type": task.task_type,
+        "instruction": task.instruction,
+        "success": bool(result["success"]),
+        "gc_satisfied": gc["satisfied"],
+        "gc_total": gc["total"],
+        "steps": len(result["steps"]),
+        "replans": result["replans"],
+        "redos": result["redos"],
+        "llm_calls": result["llm_calls"],
+        "tokens": result["tokens"],
+        "injected": sum(1 for e in runner.log.events if e.kind == "failure_injected"),
+        "stop_reason": result["stop_reason"],
+        "plan_exact": (
+            exact_match([s.as_triple() for s in predicted_v1], [tuple(x) for x in expert]) if expert else None
+        ),
+    }
+
+
+def _run_in_worker(args: tuple[Task, SuiteEvalConfig]) -> dict[str, Any]:
+    return run_task(*args)
+
+
+def evaluate_suite(
+    cfg: SuiteEvalConfig,
+    workers: int = 1,
+    tasks: Iterable[Task] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    executor: str = "local",
+    ray_address: str | None = None,
+) -> dict[str, Any]:
+    from workbench.planner.variants import VARIANTS
+
+    VARIANTS.get(cfg.variant)
+    todo = list(tasks) if tasks is not None else suite_tasks(cfg.suite)
+    t0 = time.perf_counter()
+    rows: list[dict[str, Any]] = []
+    if executor == "ray":
+        from workbench.evals.ray_executor import run_ray
+
+        rows = run_ray(todo, cfg, ray_address, progress)
+    elif workers <= 1:
+        for i, t in enumerate(todo):
+            rows.append(run_task(t, cfg))
+            if progress:
+                progress(i + 1, len(todo))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for i, row in enumerate(pool.map(_run_in_worker, [(t, cfg) for t in todo], chunksize=1)):
+                rows.append(row)
+                if progress:
+                    progress(i + 1, len(todo))
+    return build_suite_report(rows, cfg, time.perf_counter() - t0)
+
+
+def _block(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    total = sum(r["gc_total"] for r in rows)
+    exact = [r["plan_exact"] for r in rows if r["plan_exact"] is not None]
+    return {
+        "n": len(rows),
+        "sr": round(sum(r["success"] for r in rows) / len(rows), 4) if rows else 0.0,
+        "gc": round(sum(r["gc_satisfied"] for r in rows) / total, 4) if total else 0.0,
+        "subgoal_acc": round(sum(exact) / len(exact), 4) if exact else None,
+        "steps": sum(r["steps"] for r in rows),
+        "replans": sum(r["replans"] for r in rows),
+    }
+
+
+def build_suite_report(rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float) -> dict[str, Any]:
+    types = list(dict.fromkeys(r["task_type"] for r in rows))
+    head = _block(rows)
+    return {
+        "kind": "suite",
+        "suite": cfg.suite,
+        "variant": cfg.variant,
+        "model": cfg.model or {"provider": "offline"},
+        "seed": cfg.seed,
+        "inject_rate": cfg.inject_rate,
+        **head,
+        "by_task_type": {t: _block([r for r in rows if r["task_type"] == t]) for t in types},
+        "redos": sum(r["redos"] for r in rows),
+        "injected": sum(r["injected"] for r in rows),
+        "llm_calls": sum(r["llm_calls"] for r in rows),
+        "tokens": sum(r["tokens"] for r in rows),
+        "wall_s": round(wall_s, 2),
+        "config": asdict(cfg),
+        "episodes": rows,
+    }

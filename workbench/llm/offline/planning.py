@@ -1,0 +1,174 @@
+"""From a :class:`TaskAnalysis` to subgoals, following the ALFRED expert's skeletons.
+
+The skeletons are ``DOMAIN.md`` §3: heat in the microwave (open, put, close, on, off, open,
+take, close), cool in the fridge (open, put, close, open, take, close), clean in the sink basin
+(put, faucet on, faucet off, take), slice with a knife (take the knife, slice, put the knife
+down, take a slice), examine under a lamp (take, lamp on), stack (object into the container,
+container onto the place), pick two (the place routine twice). Openable destinations are
+opened before and closed after the put, as the expert does.
+"""
+
+from __future__ import annotations
+
+from workbench.core.types import Subgoal
+from workbench.llm.offline import affordances as af
+from workbench.llm.offline.interpret import TaskAnalysis
+from workbench.llm.offline.language import Grounder
+
+KNIFE_HABITS: tuple[str, ...] = ("feasible", "expert")
+"""Where the knife is put down after slicing: ``feasible`` only where ALFRED's receptacle rules
+(and the workbench's simulator) accept a knife; ``expert`` as the ALFRED expert most often
+does, which includes the fridge before cooling and closed cupboards that the rules refuse."""
+
+_EXPERT_RESTS = (
+    frozenset(
+        {
+            "CounterTop",
+            "DiningTable",
+            "SideTable",
+            "CoffeeTable",
+            "Desk",
+            "SinkBasin",
+            "GarbageCan",
+            "Shelf",
+            "Dresser",
+        }
+    )
+    | af.OPENABLE
+)
+
+
+def knife_rest(a: TaskAnalysis, g: Grounder, habit: str = "feasible") -> str:
+    """Where the knife goes after slicing.
+
+    ``feasible``: where the instruction says ("put the knife in the bowl"), if that place takes a
+    knife; otherwise where the target will end up, when that takes a knife (the expert's most
+    common habit after the appliance it is about to open); otherwise on the counter.
+    ``expert``: the instruction's place; else before cooling into the fridge; else where the
+    target ends up; else on the counter (ALFRED train pool and valid data).
+    """
+    if habit not in KNIFE_HABITS:
+        raise ValueError(f"unknown knife habit {habit!r} (known: {', '.join(KNIFE_HABITS)})")
+    counter = g.best("CounterTop", "DiningTable", "SideTable", "Desk")
+    if habit == "expert":
+        if a.knife_place:
+            return a.knife_place
+        if a.task_type == "Cool":
+            return g.best("Fridge")
+        return a.parent_target if a.parent_target in _EXPERT_RESTS else counter
+    knife = a.knife or g.best(*af.KNIVES)
+    for place in (a.knife_place, a.parent_target):
+        if place and place in af.ACCEPTS and af.accepts(place, knife):
+            return place
+    return counter
+
+
+def put(obj: str, receptacle: str) -> list[Subgoal]:
+    """Put, wrapped in Open/Close when the receptacle has a door or lid."""
+    sg = Subgoal(action="Put", object=obj, receptacle=receptacle)
+    if receptacle in af.OPENABLE:
+        return [
+            Subgoal(action="Open", object=receptacle),
+            sg,
+            Subgoal(action="Close", object=receptacle),
+        ]
+    return [sg]
+
+
+def heat(obj: str, g: Grounder) -> list[Subgoal]:
+    mw = g.best("Microwave")
+    return [
+        Subgoal(action="Open", object=mw),
+        Subgoal(action="Put", object=obj, receptacle=mw),
+        Subgoal(action="Close", object=mw),
+        Subgoal(action="ToggleOn", object=mw),
+        Subgoal(action="ToggleOff", object=mw),
+        Subgoal(action="Open", object=mw),
+        Subgoal(action="Pickup", object=obj),
+        Subgoal(action="Close", object=mw),
+    ]
+
+
+def cool(obj: str, g: Grounder) -> list[Subgoal]:
+    fr = g.best("Fridge")
+    return [
+        Subgoal(action="Open", object=fr),
+        Subgoal(action="Put", object=obj, receptacle=fr),
+        Subgoal(action="Close", object=fr),
+        Subgoal(action="Open", object=fr),
+        Subgoal(action="Pickup", object=obj),
+        Subgoal(action="Close", object=fr),
+    ]
+
+
+def clean(obj: str, g: Grounder) -> list[Subgoal]:
+    basin = g.best("SinkBasin", "Sink", "BathtubBasin")
+    tap = g.best("Faucet")
+    return [
+        Subgoal(action="Put", object=obj, receptacle=basin),
+        Subgoal(action="ToggleOn", object=tap),
+        Subgoal(action="ToggleOff", object=tap),
+        Subgoal(action="Pickup", object=obj),
+    ]
+
+
+def slice_first(a: TaskAnalysis, g: Grounder, habit: str = "feasible") -> list[Subgoal]:
+    knife = a.knife or g.best(*af.KNIVES)
+    return [
+        Subgoal(action="Pickup", object=knife),
+        Subgoal(action="Slice", object=a.object_target),
+        *put(knife, knife_rest(a, g, habit)),
+        Subgoal(action="Pickup", object=a.target),
+    ]
+
+
+def build_plan(
+    a: TaskAnalysis,
+    object_types: list[str] | tuple[str, ...],
+    actions: list[str] | tuple[str, ...] | None = None,
+    knife_habit: str = "feasible",
+) -> list[Subgoal]:
+    """The expert-style subgoal sequence for ``a``.
+
+    Args:
+        a: The task.
+        object_types: The scene's vocabulary (appliances are grounded to it).
+        actions: The scene's admissible actions, when known; a push is planned only where
+            ``Push`` exists.
+        knife_habit: One of :data:`KNIFE_HABITS`.
+    """
+    g = Grounder.of(tuple(object_types))
+    if a.push and a.object_target and (actions is None or "Push" in actions):
+        return [Subgoal(action="Push", object=a.target, receptacle=a.parent_target or None)]
+    if not a.object_target:
+        if a.task_type == "Examine" and a.toggle_target:
+            return [Subgoal(action="ToggleOn", object=a.toggle_target)]
+        return []
+    obj = a.target
+    steps: list[Subgoal] = (
+        slice_first(a, g, knife_habit)
+        if a.object_sliced
+        else [Subgoal(action="Pickup", object=obj)]
+    )
+    if a.task_type == "Examine":
+        action = "ToggleOff" if a.lamp_off else "ToggleOn"
+        return [*steps, Subgoal(action=action, object=a.toggle_target or g.best(*af.LAMPS))]
+    if a.task_type == "Heat":
+        steps += heat(obj, g)
+    elif a.task_type == "Cool":
+        steps += cool(obj, g)
+    elif a.task_type == "Clean":
+        steps += clean(obj, g)
+    dest = a.parent_target or g.best("CounterTop", "DiningTable", "Desk", "Shelf")
+    if a.task_type == "Stack" and a.mrecep_target:
+        m = a.mrecep_target
+        return [
+            *steps,
+            Subgoal(action="Put", object=obj, receptacle=m),
+            Subgoal(action="Pickup", object=m),
+            *put(m, dest),
+        ]
+    steps += put(obj, dest)
+    if a.task_type == "Pick Two":
+        steps += [Subgoal(action="Pickup", object=obj), *put(obj, dest)]
+    return steps

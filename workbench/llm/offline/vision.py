@@ -1,0 +1,503 @@
+"""The multimodal calls: validity ("is the target visible, is the action feasible?") and VSR
+feedback ("what went wrong, what should change?"), answered from a frame's detections.
+
+Only what is visible counts: the detections attached to the request's images (type, instance and
+visible attributes such as ``open``, ``on``, ``sliced``, ``held``) and what the robot believes
+it holds. A held object shows up as a detection with ``held=True``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from workbench.core.types import Detection, Subgoal
+from workbench.llm.offline import affordances as af
+from workbench.llm.offline.canonical import parse_call
+
+CONTAINERS: tuple[str, ...] = ("Fridge", "Cabinet", "Drawer", "Microwave", "Safe", "Box")
+"""Closed things an object can hide in."""
+
+_FOOD = frozenset(
+    {
+        "Apple",
+        "Tomato",
+        "Lettuce",
+        "Potato",
+        "Bread",
+        "Egg",
+        "WineBottle",
+        "AppleSliced",
+        "TomatoSliced",
+        "LettuceSliced",
+        "PotatoSliced",
+        "BreadSliced",
+    }
+)
+_SMALL_TOOLS = frozenset(
+    {
+        "Fork",
+        "Spoon",
+        "Knife",
+        "ButterKnife",
+        "Ladle",
+        "Spatula",
+        "KeyChain",
+        "CreditCard",
+        "Pen",
+        "Pencil",
+        "CD",
+        "Watch",
+        "CellPhone",
+    }
+)
+_SURFACES = ("CounterTop", "DiningTable", "SideTable", "CoffeeTable", "Desk", "Shelf", "Dresser")
+
+
+@dataclass
+class Seen:
+    """What one look tells about a failed subgoal."""
+
+    subgoal: Subgoal | None
+    target: str
+    """What has to be visible: the object, or the receptacle for ``Put``."""
+    visible: bool
+    feasible: bool
+    reason: str
+    problem: str = ""
+    """A short code for the feedback: ``not_visible``, ``hidden``, ``closed``, ``dropped``,
+    ``wrong_held``, ``does_not_fit``, ``hands_full``, ``no_knife``, ``lamp``, ``not_pickupable``, ``already_open``,
+    ``already_closed``, ``already_on``, ``already_off``, ``door_open``, ``already_held``,
+    ``already_sliced``, ``unreadable`` or empty when nothing is wrong."""
+    held: list[str] = field(default_factory=list)
+    container: str = ""
+    surface: str = ""
+    occupant: str = ""
+    """Valid but failing Put: a loose object seen inside the receptacle (it may be full)."""
+    maybe_in: str = ""
+    """Valid but failing step: a closed container in view where another instance may be."""
+
+    @property
+    def valid(self) -> bool:
+        return self.visible and self.feasible
+
+
+def _by_type(dets: list[Detection]) -> dict[str, list[Detection]]:
+    out: dict[str, list[Detection]] = {}
+    for d in dets:
+        out.setdefault(d.type, []).append(d)
+    return out
+
+
+def _attr(dets: list[Detection], name: str) -> bool | None:
+    vals = [d.attributes[name] for d in dets if name in d.attributes]
+    if not vals:
+        return None
+    return any(vals)
+
+
+def _a(word: str) -> str:
+    return f"an {word}" if word[:1].lower() in "aeiou" else f"a {word}"
+
+
+def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
+    """Judge a failed subgoal against what is visible, with hints for when a step that looks
+    possible keeps failing (something in the way, another instance out of sight)."""
+    res = _judge(subgoal_text, held_text, dets)
+    if res.valid and res.subgoal is not None:
+        seen = _by_type(dets)
+        sg = res.subgoal
+        if sg.action == "Put":
+            res.occupant = _loose_inside(res.target, seen, exclude={sg.object})
+        elif sg.object in af.PICKUPABLE:
+            res.maybe_in = _closed_container(sg.object, seen)
+    return res
+
+
+def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
+    """Judge a failed subgoal against what is visible.
+
+    What the hand holds comes from the frame when a held object is in view; the held object can
+    be out of frame (the camera faces a fridge), so otherwise the robot's belief stands.
+    """
+    sg = parse_call(subgoal_text or "")
+    if sg is None:
+        return Seen(
+            None,
+            subgoal_text,
+            False,
+            False,
+            f"I cannot read the step {subgoal_text!r}.",
+            "unreadable",
+        )
+    seen = _by_type(dets)
+    held_seen = sorted({d.type for d in dets if d.attributes.get("held")})
+    believed = (held_text or "").strip()
+    if believed.lower() in ("", "nothing", "none", "(nothing)", "empty", "(none)"):
+        believed = ""
+    holding = held_seen or ([believed] if believed else [])
+    surface = next((s for s in _SURFACES if s in seen), "")
+    base = {"held": holding, "surface": surface}
+    o, r, act = sg.object, sg.receptacle, sg.action
+    if act == "Put":
+        return _look_put(sg, o, r or o, seen, held_seen, believed, base)
+    if o not in seen and not (act == "Pickup" and o in holding):
+        hidden_in = _closed_container(o, seen) if o in af.PICKUPABLE else ""
+        if hidden_in:
+            return Seen(
+                sg,
+                o,
+                False,
+                False,
+                f"No {o} is visible, but a closed {hidden_in} is in view; the {o} may be inside it.",
+                "hidden",
+                container=hidden_in,
+                **base,
+            )
+        return Seen(
+            sg,
+            o,
+            False,
+            False,
+            f"I cannot see {_a(o)} anywhere in this view.",
+            "not_visible",
+            **base,
+        )
+    dets_o = seen.get(o, [])
+    if act == "Pickup":
+        if o in af.LAMPS:
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The {o} is a lamp fixed in place; it is switched on, not picked up.",
+                "lamp",
+                **base,
+            )
+        if o in af.NOT_PICKUPABLE or (o not in af.PICKUPABLE and o in af.PLACE_TYPES):
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The {o} is furniture or an appliance and cannot be picked up.",
+                "not_pickupable",
+                **base,
+            )
+        if o in holding:
+            return Seen(
+                sg, o, True, False, f"The robot is already holding the {o}.", "already_held", **base
+            )
+        if holding:
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The robot's hand is full: it is holding {_a(holding[0])}.",
+                "hands_full",
+                **base,
+            )
+        return Seen(sg, o, True, True, f"The {o} is visible and the hand is free.", **base)
+    if act == "Slice":
+        if _attr(dets_o, "sliced") is True:
+            return Seen(sg, o, True, False, f"The {o} is already sliced.", "already_sliced", **base)
+        if not any(h in af.KNIVES for h in holding):
+            what = f"it holds {_a(holding[0])}" if holding else "its hand is empty"
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The {o} is visible, but no knife is in the robot's hand ({what}).",
+                "no_knife",
+                **base,
+            )
+        return Seen(sg, o, True, True, f"The {o} is visible and a knife is in hand.", **base)
+    state = {
+        "Open": ("open", True, "already_open", "open", "closed"),
+        "Close": ("open", False, "already_closed", "closed", "open"),
+        "ToggleOn": ("on", True, "already_on", "on", "off"),
+        "ToggleOff": ("on", False, "already_off", "off", "on"),
+    }.get(act)
+    if state:
+        attr, done_value, problem, done_word, todo_word = state
+        if _attr(dets_o, attr) is done_value:
+            return Seen(sg, o, True, False, f"The {o} is already {done_word}.", problem, **base)
+        if act == "ToggleOn" and o == "Microwave" and _attr(dets_o, "open") is True:
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                "The Microwave door is open; it only runs with the door closed.",
+                "door_open",
+                **base,
+            )
+        return Seen(sg, o, True, True, f"The {o} is visible and {todo_word}.", **base)
+    return Seen(
+        sg, o, True, True, f"The {o} is visible and nothing in view prevents {act}.", **base
+    )
+
+
+def _look_put(
+    sg: Subgoal,
+    o: str,
+    target: str,
+    seen: dict[str, list[Detection]],
+    held: list[str],
+    believed: str,
+    base: dict,
+) -> Seen:
+    """Put: the receptacle must be in view, open and fit for the object, and the object held
+    (a held object shows in the frame with ``held=True``)."""
+    if target not in seen:
+        hidden_in = _closed_container(target, seen) if target in af.PICKUPABLE else ""
+        if hidden_in:
+            return Seen(
+                sg,
+                target,
+                False,
+                False,
+                f"No {target} is visible, but a closed {hidden_in} is in view; the {target} may be inside it.",
+                "hidden",
+                container=hidden_in,
+                **base,
+            )
+        return Seen(
+            sg,
+            target,
+            False,
+            False,
+            f"I cannot see {_a(target)} in this view.",
+            "not_visible",
+            **base,
+        )
+    if target in af.OPENABLE and _attr(seen[target], "open") is False:
+        return Seen(
+            sg,
+            target,
+            True,
+            False,
+            f"The {target} is closed, so nothing can be put into it.",
+            "closed",
+            **base,
+        )
+    if not af.accepts(target, o) or target in af.NOT_PICKUPABLE - af.RECEPTACLES:
+        alt = next((s for s in _SURFACES if s in seen and af.accepts(s, o)), "") or next(
+            (
+                t
+                for t in seen
+                if t in af.RECEPTACLES and t != target and af.accepts(t, o) and t not in af.OPENABLE
+            ),
+            "",
+        )
+        return Seen(
+            sg,
+            target,
+            True,
+            False,
+            f"The {target} does not take {_a(o)}.",
+            "does_not_fit",
+            container=alt,
+            **base,
+        )
+    occupant = _occupant(target, o, seen)
+    if occupant:
+        return Seen(
+            sg,
+            target,
+            True,
+            False,
+            f"The {target} already holds {_a(occupant)}, and it takes only one.",
+            "occupied",
+            container=occupant,
+            **base,
+        )
+    if not held:
+        lost = f", although the robot believes it holds the {believed}" if believed else ""
+        return Seen(
+            sg,
+            target,
+            True,
+            False,
+            f"Nothing is visible in the robot's hand{lost}; the {o} is not held.",
+            "dropped",
+            **{**base, "held": []},
+        )
+    if o not in held:
+        return Seen(
+            sg,
+            target,
+            True,
+            False,
+            f"The robot is holding {_a(held[0])}, not the {o}.",
+            "wrong_held",
+            **{**base, "held": held},
+        )
+    return Seen(
+        sg,
+        target,
+        True,
+        True,
+        f"The {o} is in hand and the {target} is visible and open to it.",
+        **base,
+    )
+
+
+_ONE_SLOT = frozenset(
+    {"CoffeeMachine", "Toaster", "ToiletPaperHanger", "HandTowelHolder", "TowelHolder"}
+)
+"""Receptacles with room for one thing."""
+
+
+def _occupant(receptacle: str, obj: str, seen: dict[str, list[Detection]]) -> str:
+    """A loose object of a kind the one-slot ``receptacle`` takes, seen inside its box."""
+    if receptacle not in _ONE_SLOT:
+        return ""
+    for r in seen.get(receptacle, []):
+        x0, y0, x1, y1 = r.bbox
+        for t, dets in seen.items():
+            if not af.accepts(receptacle, t):
+                continue
+            for d in dets:
+                cx, cy = (d.bbox[0] + d.bbox[2]) / 2, (d.bbox[1] + d.bbox[3]) / 2
+                if not d.attributes.get("held") and x0 <= cx <= x1 and y0 <= cy <= y1:
+                    return t
+    return ""
+
+
+def _loose_inside(receptacle: str, seen: dict[str, list[Detection]], exclude: set[str]) -> str:
+    """The largest loose object whose centre lies in the receptacle's box."""
+    best: tuple[int, str] | None = None
+    for r in seen.get(receptacle, []):
+        x0, y0, x1, y1 = r.bbox
+        for t, dets in seen.items():
+            if t == receptacle or t in exclude or t not in af.PICKUPABLE:
+                continue
+            for d in dets:
+                cx, cy = (d.bbox[0] + d.bbox[2]) / 2, (d.bbox[1] + d.bbox[3]) / 2
+                if (
+                    not d.attributes.get("held")
+                    and x0 <= cx <= x1
+                    and y0 <= cy <= y1
+                    and (best is None or d.pixels > best[0])
+                ):
+                    best = (d.pixels, t)
+    return best[1] if best else ""
+
+
+def container_order(obj: str) -> tuple[str, ...]:
+    """Where an object is most likely hidden: food in the fridge, cutlery in a drawer, the rest
+    in a cabinet."""
+    if obj in _FOOD:
+        return ("Fridge", "Microwave", "Cabinet", "Drawer", "Box", "Safe")
+    if obj in _SMALL_TOOLS:
+        return ("Drawer", "Cabinet", "Safe", "Box", "Fridge", "Microwave")
+    return ("Cabinet", "Drawer", "Safe", "Box", "Fridge", "Microwave")
+
+
+def _closed_container(obj: str, seen: dict[str, list[Detection]]) -> str:
+    """The closed container in view most likely to hold ``obj`` ("" when none is in view)."""
+    closed = [c for c in CONTAINERS if c in seen and _attr(seen[c], "open") is False]
+    return next((c for c in container_order(obj) if c in closed), "")
+
+
+def validity_text(seen: Seen) -> str:
+    """The exact four-line validity answer."""
+    return (
+        f"Target visible: {'yes' if seen.visible else 'no'}\n"
+        f"Action feasible: {'yes' if seen.feasible else 'no'}\n"
+        f"Verdict: {'valid' if seen.valid else 'invalid'}\n"
+        f"Reason: {seen.reason}"
+    )
+
+
+def feedback_text(seen: Seen, knives_visible: list[str]) -> str:
+    """VSR feedback as numbered Q/A, the second answer made of canonical edits."""
+    sg = seen.subgoal
+    if sg is None:
+        return (
+            "Q1: What went wrong?\nA1: The failed step could not be read.\n"
+            "Q2: What should the robot do instead?\nA2: Keep the plan and re-plan from the instruction."
+        )
+    s = str(sg)
+    o = sg.object
+    p = seen.problem
+    set_down = seen.surface or "CounterTop"
+    if p == "hidden" and sg.action == "Put":
+        c, r = seen.container, seen.target
+        what = f"The {r} is not visible. A closed {c} is in view, so the {r} is probably inside it."
+        todo = f"Insert Open({c}) before {s}. Insert Close({c}) after Pickup({r}). Open the {c}, put the {o} {'in' if r in af.MOVABLE_RECEPTACLES else 'on'} the {r} there, and close the {c} once the {r} is taken out."
+    elif p == "hidden":
+        c = seen.container
+        what = f"The {o} is not visible. A closed {c} is in view, so the {o} is probably inside it."
+        verb = {"Pickup": "pick up", "ToggleOn": "switch on", "ToggleOff": "switch off"}.get(
+            sg.action, sg.action.lower()
+        )
+        todo = f"Insert Open({c}) before {s}. Insert Close({c}) after {s}. Open the {c} first, then {verb} the {o}, then close the {c} again."
+    elif p == "closed":
+        what = f"The {seen.target} is closed, so the {o} cannot go in."
+        todo = f"Insert Open({seen.target}) before {s}."
+    elif p == "does_not_fit":
+        place = seen.container or "CounterTop"
+        what = f"The {seen.target} cannot hold {_a(o)}; it needs another place."
+        todo = f"Replace {s} with Put({o}, {place})."
+    elif p == "occupied":
+        what = f"The {seen.target} is taken: {_a(seen.container)} is already in it, and there is room for one."
+        aside = seen.surface or "CounterTop"
+        todo = (
+            f"Insert Put({o}, {aside}), Pickup({seen.container}), Put({seen.container}, {aside}), Pickup({o}) before {s}. "
+            f"Set the {o} down, take the {seen.container} out of the {seen.target} and set it aside, then pick the {o} up again."
+        )
+    elif p == "dropped":
+        what = f"The robot is not holding the {o}; it must have slipped out of its hand."
+        todo = f"Insert Pickup({o}) before {s}."
+    elif p == "wrong_held":
+        h = seen.held[0]
+        what = f"The robot is holding the {h}, not the {o}."
+        todo = f"Insert Put({h}, {set_down}) before {s}. Insert Pickup({o}) before {s}."
+    elif p == "hands_full":
+        h = seen.held[0]
+        what = f"The robot's hand is already full with the {h}, and it can hold only one thing."
+        todo = f"Insert Put({h}, {set_down}) before {s}."
+    elif p == "no_knife":
+        knife = knives_visible[0] if knives_visible else "Knife"
+        what = f"Slicing needs a knife in hand, and the robot holds {'the ' + seen.held[0] if seen.held else 'nothing'}."
+        free = f"Insert Put({seen.held[0]}, {set_down}) before {s}. " if seen.held else ""
+        todo = f"{free}Insert Pickup({knife}) before {s}."
+    elif p == "lamp":
+        what = f"The {o} cannot be picked up; a lamp is used by switching it on."
+        todo = f"Replace {s} with ToggleOn({o})."
+    elif p == "not_pickupable":
+        what = f"The {o} is fixed furniture or an appliance; it cannot be carried."
+        todo = f"Skip {s}."
+    elif p in (
+        "already_open",
+        "already_closed",
+        "already_on",
+        "already_off",
+        "already_held",
+        "already_sliced",
+    ):
+        state = p.removeprefix("already_").replace("held", "held by the robot")
+        what = f"The {o} is already {state}, so {s} has nothing to do."
+        todo = f"Skip {s}."
+    elif p == "door_open":
+        what = "The Microwave door is open, and a microwave only runs with its door shut."
+        todo = f"Insert Close({o}) before {s}."
+    elif p == "not_visible":
+        what = f"No {seen.target} is visible from here, and nothing in view hides one."
+        todo = f"Retry {s}. Another {seen.target} may be elsewhere in the room."
+    elif seen.occupant:
+        x = seen.occupant
+        what = f"The {seen.target} looks ready, but the {x} in it may leave no room for the {o}."
+        todo = f"Insert Put({o}, {set_down}), Pickup({x}), Put({x}, {set_down}), Pickup({o}) before {s}. Clear the {x} out of the {seen.target} first."
+    elif seen.maybe_in:
+        c = seen.maybe_in
+        what = f"The {o} in view could not be used; another {o} may be inside the closed {c}."
+        todo = f"Insert Open({c}) before {s}. Insert Close({c}) after {s}."
+    else:
+        what = f"Everything {s} needs is in view; the controller probably slipped."
+        todo = f"Retry {s}."
+    return f"Q1: What went wrong?\nA1: {what}\nQ2: What should the robot do instead?\nA2: {todo}"

@@ -1,0 +1,80 @@
+"""``workbench serve``: the browser workbench on the offline reasoner by default."""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import threading
+from pathlib import Path
+from typing import Any
+
+EXIT_OK = 0
+
+
+def _say(text: str) -> None:
+    print(text, file=sys.stderr, flush=True)
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    from workbench.cli import model_config_from_args, stdout_to_stderr
+    from workbench.session.live import LiveConfig, LiveSession
+    from workbench.ui.app import WorkbenchApp
+
+    config = LiveConfig(
+        scene=args.scene,
+        seed=args.seed,
+        model=model_config_from_args(args),
+        variant=args.variant,
+        sessions_root=Path(args.sessions_dir) if args.sessions_dir else None,
+        prompts_dir=args.prompts_dir,
+        speed=args.speed,
+    )
+    stop = threading.Event()
+    with stdout_to_stderr():
+        live = LiveSession(config)
+        app = WorkbenchApp(live, host=args.host, port=args.port)
+        live.start()
+        live.wait_ready(120)
+    host = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
+    url = f"http://{host}:{app.port}"
+    print(url, flush=True)
+    _say(
+        f"Socratic Workbench at {url} (scene {live.scene}, backend {config.model.provider}); Ctrl-C stops it"
+    )
+
+    def _stop(*_: Any) -> None:
+        stop.set()
+
+    previous = signal.signal(signal.SIGTERM, _stop)
+    try:
+        while not stop.wait(0.5):
+            pass
+    except KeyboardInterrupt:
+        pass
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        _say("stopping: finishing the open episode…")
+        with stdout_to_stderr():
+            live.close()
+            app.close()
+        if live.session_dir is not None:
+            _say(f"Last session: {live.session_dir}")
+    return EXIT_OK
+
+
+def register(subparsers: Any) -> None:
+    """Add ``workbench serve`` to the command line."""
+    from workbench.cli import add_model_args
+
+    p = subparsers.add_parser("serve", help="open the browser workbench (a viser app)")
+    p.add_argument("--scene", default="kitchen-v1")
+    p.add_argument("--host", default="127.0.0.1")
+    p.add_argument("--port", type=int, default=8080, help="0 picks a free port")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--variant", default="socratic", help="socratic, static, no-std or cot")
+    p.add_argument("--speed", type=float, default=1.0, help="pace of the run (10 = no pauses)")
+    p.add_argument("--sessions-dir", help="where sessions are written (default: sessions/)")
+    p.add_argument("--prompts-dir", help="the prompt templates to use and edit (default: prompts/)")
+    add_model_args(p)
+    p.set_defaults(func=cmd_serve)

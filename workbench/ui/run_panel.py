@@ -1,0 +1,158 @@
+"""The Run panel: scene and backend, the instruction, the loop's buttons, speed, injection, status.
+
+Its callbacks only turn a click into a :class:`~workbench.session.live.LiveSession` command; a
+refused command becomes a notification for the person who clicked.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from typing import Any
+
+from workbench.core.errors import WorkbenchError
+from workbench.session.live import BUSY, LiveSession, Status
+from workbench.session.runner import ModelConfig
+from workbench.ui.text import escape
+
+DEFAULT_INSTRUCTION = "Put a chilled apple slice on the dining table"
+BACKENDS = ("offline", "openai")
+KEY_ENV_VARS = ("WORKBENCH_API_KEY", "OPENAI_API_KEY")
+
+Notify = Callable[[Any, str, str, str], None]
+
+
+class RunPanel:
+    """Builds the Run controls in the current GUI container."""
+
+    def __init__(
+        self, gui: Any, live: LiveSession, notify: Notify, scenes: list[str], failures: list[str]
+    ) -> None:
+        self.gui = gui
+        self.live = live
+        self.notify = notify
+        cfg = live.model_config
+        self.scene = gui.add_dropdown(
+            "Scene", options=scenes or [live.scene], initial_value=live.scene
+        )
+        self.backend = gui.add_dropdown(
+            "Backend",
+            options=list(BACKENDS),
+            initial_value=cfg.provider if cfg.provider in BACKENDS else "offline",
+        )
+        self.base_url = gui.add_text(
+            "Base URL",
+            cfg.base_url or "",
+            hint="an OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1",
+        )
+        self.model = gui.add_text("Model", cfg.model or "", hint="the model name at that endpoint")
+        self.key_note = gui.add_markdown(self._key_note())
+        self.instruction = gui.add_text(
+            "Instruction", DEFAULT_INSTRUCTION, hint="what the robot should do, in plain English"
+        )
+        self.plan_button = gui.add_button("Plan", hint="self-questioning, then a subgoal plan")
+        self.step_button = gui.add_button("Step", hint="execute the next subgoal")
+        self.run_button = gui.add_button("Run", hint="execute subgoals until the end")
+        self.pause_button = gui.add_button("Pause", hint="stop after the current subgoal")
+        self.reset_button = gui.add_button("Reset", hint="end the episode and reset the scene")
+        self.status = gui.add_text("Status", live.status.value, disabled=True)
+        self.progress = gui.add_progress_bar(0.0, animated=False)
+        self.detail = gui.add_markdown(escape(live.detail))
+        self.speed = gui.add_slider(
+            "Speed",
+            min=0.25,
+            max=10.0,
+            step=0.25,
+            initial_value=live.speed,
+            hint="× normal pace; 10 = no pauses",
+        )
+        self.failure = gui.add_dropdown(
+            "Inject failure",
+            options=failures or ["(none registered)"],
+            initial_value=(failures or ["(none registered)"])[0],
+        )
+        self.inject_button = gui.add_button(
+            "Inject", hint="arm it: it fires at the next subgoal where it applies"
+        )
+        self.follow = gui.add_checkbox(
+            "Follow camera", True, hint="keep the 3D view behind the agent"
+        )
+        self._update_backend_fields()
+
+        self.backend.on_update(lambda _: self._update_backend_fields())
+        self.scene.on_update(self._on_scene)
+        self.plan_button.on_click(self._on_plan)
+        self.step_button.on_click(lambda e: self._command(e, self.live.step))
+        self.run_button.on_click(lambda e: self._command(e, self.live.run))
+        self.pause_button.on_click(lambda e: self._command(e, self.live.pause))
+        self.reset_button.on_click(lambda e: self._command(e, self.live.reset))
+        self.speed.on_update(
+            lambda e: self._command(e, lambda: self.live.set_speed(self.speed.value))
+        )
+        self.inject_button.on_click(
+            lambda e: self._command(e, lambda: self.live.inject(self.failure.value))
+        )
+        self._steps_total = 0
+
+    # -- callbacks (viser's thread pool) ------------------------------------------------------
+    def _command(self, event: Any, fn: Callable[[], None]) -> None:
+        try:
+            fn()
+        except WorkbenchError as err:
+            self.notify(getattr(event, "client", None), "Not now", str(err), "warning")
+
+    def model_config(self) -> ModelConfig:
+        """The backend the fields describe (the key is never part of it)."""
+        base = self.live.model_config
+        if self.backend.value == "offline":
+            return ModelConfig(provider="offline", chunk_delay_s=base.chunk_delay_s)
+        return ModelConfig(
+            provider=self.backend.value,
+            base_url=self.base_url.value.strip() or None,
+            model=self.model.value.strip() or None,
+        )
+
+    def _on_plan(self, event: Any) -> None:
+        text = self.instruction.value
+        self._command(event, lambda: self.live.plan(text, model=self.model_config()))
+
+    def _on_scene(self, event: Any) -> None:
+        wanted = self.scene.value
+        if wanted == self.live.scene:
+            return
+        try:
+            self.live.set_scene(wanted)
+        except WorkbenchError as err:
+            self.notify(getattr(event, "client", None), "Scene not changed", str(err), "warning")
+            self.scene.value = self.live.scene
+
+    def _key_note(self) -> str:
+        found = next((v for v in KEY_ENV_VARS if os.environ.get(v)), None)
+        if found:
+            return f"<sub>API key: from ${found} (never stored)</sub>"
+        return "<sub>API key: none set (export WORKBENCH_API_KEY or OPENAI_API_KEY before `workbench serve`; local servers need none)</sub>"
+
+    def _update_backend_fields(self) -> None:
+        remote = self.backend.value != "offline"
+        self.base_url.visible = remote
+        self.model.visible = remote
+        self.key_note.visible = remote
+
+    # -- render thread ---------------------------------------------------------------------
+    def show_status(self, status: Status, detail: str) -> None:
+        self.status.value = status.value
+        self.detail.content = escape(detail) if detail else ""
+        self.progress.animated = status in BUSY
+        if status == Status.IDLE:
+            self.progress.value = 0.0
+        elif status == Status.SUCCEEDED:
+            self.progress.value = 100.0
+
+    def handle(self, e: Any) -> None:
+        if e.kind == "plan":
+            self._steps_total = len(e.plan.subgoals)
+            self.progress.value = 100.0 * e.start_index / max(1, self._steps_total)
+        elif e.kind == "subgoal_finished" and e.success and self._steps_total:
+            self.progress.value = min(100.0, 100.0 * (e.index + 1) / self._steps_total)
+        elif e.kind == "scene" and e.scene != self.scene.value and e.scene in self.scene.options:
+            self.scene.value = e.scene

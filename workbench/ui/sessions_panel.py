@@ -1,0 +1,268 @@
+"""The Sessions panel: Export, the recent sessions, and a read-only viewer with a timeline.
+
+The viewer reads a session's ``events.jsonl`` and frames from disk; it never touches the live
+session, so a past session can be scrubbed while another one runs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import zipfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from workbench.core.errors import WorkbenchError
+from workbench.session.export import build_export, read_events, render_transcript
+from workbench.ui.camera import draw_detections, load_frame
+from workbench.ui.text import code, escape, shorten
+
+Notify = Callable[[Any, str, str, str], None]
+RECENT_LIMIT = 20
+
+
+def export_zip(session_dir: Path) -> tuple[str, bytes]:
+    """``session.json``, ``transcript.md`` and the frames of a session, zipped in memory."""
+    session_dir = Path(session_dir)
+    export = build_export(session_dir)
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("session.json", export.to_json())
+        z.writestr("transcript.md", render_transcript(export))
+        frames = session_dir / "frames"
+        if frames.is_dir():
+            for f in sorted(frames.glob("*.jpg")):
+                z.write(f, f"frames/{f.name}", compress_type=zipfile.ZIP_STORED)
+    return f"session-{export.session_id}.zip", buf.getvalue()
+
+
+def session_summary(session_dir: Path) -> dict[str, Any]:
+    """Instruction and outcome of a session, read cheaply from its ``events.jsonl``."""
+    out: dict[str, Any] = {"id": session_dir.name, "instruction": "", "result": "unfinished"}
+    try:
+        lines = (session_dir / "events.jsonl").read_text(encoding="utf-8").splitlines()
+    except OSError:
+        return out
+    for line in lines[:4]:
+        if '"kind":"instruction"' in line:
+            with contextlib.suppress(json.JSONDecodeError):
+                out["instruction"] = json.loads(line).get("text", "")
+    if lines and '"kind":"episode_finished"' in lines[-1]:
+        with contextlib.suppress(json.JSONDecodeError):
+            out["result"] = "succeeded" if json.loads(lines[-1]).get("success") else "failed"
+    return out
+
+
+def recent_sessions(root: Path, limit: int = RECENT_LIMIT) -> list[Path]:
+    if not root.is_dir():
+        return []
+    dirs = [p for p in root.iterdir() if p.is_dir() and (p / "events.jsonl").is_file()]
+    return sorted(dirs, key=lambda p: p.name, reverse=True)[:limit]
+
+
+def describe_event(e: Any) -> str:
+    """One line of Markdown for a persisted event."""
+    k = e.kind
+    if k == "session_started":
+        return f"session {code(e.session_id)} started"
+    if k == "instruction":
+        return f"instruction: {escape(e.text)}"
+    if k == "goal":
+        return f"goal ({escape(e.source)}): {escape(', '.join(f'{a}={b}' for a, b in e.goal.items() if b))}"
+    if k == "llm_request":
+        return f"LLM request · {escape(e.purpose)} · template {code(e.template)} {code(e.template_hash)}"
+    if k == "llm_response":
+        return f"LLM response · {escape(e.purpose)} · {e.prompt_tokens + e.completion_tokens} tokens: {escape(shorten(e.text, 160))}"
+    if k == "llm_error":
+        return f"⚠️ LLM call failed ({escape(e.purpose)}): {escape(e.error)}"
+    if k == "qa":
+        return f"self-QA ({escape(e.source)}): " + " · ".join(
+            f"Q: {escape(p.question)} A: {escape(p.answer)}" for p in e.pairs[:3]
+        )
+    if k == "plan":
+        steps = ", ".join(code(str(s)) for s in e.plan.subgoals)
+        return f"plan v{e.plan.version} ({escape(e.plan.reason)}): {steps}"
+    if k == "subgoal_started":
+        return f"▶ step {e.index + 1}: {code(str(e.subgoal))}" + (
+            f" (attempt {e.attempt})" if e.attempt > 1 else ""
+        )
+    if k == "subgoal_finished":
+        if e.success:
+            return f"✅ step {e.index + 1}: {code(str(e.subgoal))} done"
+        return f"❌ step {e.index + 1}: {code(str(e.subgoal))} failed (simulator: {escape(str(e.reason))})"
+    if k == "failure_injected":
+        return f"⚡ injected {code(e.failure.kind)}: {escape(e.failure.detail)}"
+    if k == "failure_armed":
+        return f"armed {code(e.failure_kind)}"
+    if k == "validity":
+        return f"validity: {'valid' if e.valid else 'invalid'} — {escape(e.reason)}"
+    if k == "redo":
+        return f"redo {code(str(e.subgoal))} (attempt {e.attempt})"
+    if k == "feedback":
+        return "feedback: " + " · ".join(escape(p.answer) for p in e.pairs[:3])
+    if k == "revision":
+        return f"revision v{e.from_version} → v{e.to_version}: {escape('; '.join(e.changes))}"
+    if k == "notice":
+        return f"{escape(e.level)}: {escape(e.message)}"
+    if k == "episode_finished":
+        return f"{'✅ succeeded' if e.success else '❌ failed'}: {escape(e.stop_reason)}"
+    return escape(k)
+
+
+class SessionViewer:
+    """A read-only view of one past session, scrubbed with a timeline slider."""
+
+    def __init__(self, gui: Any) -> None:
+        self.gui = gui
+        self.folder = gui.add_folder("Session viewer", visible=False)
+        with self.folder:
+            self.title = gui.add_markdown("")
+            self.timeline = gui.add_slider("Timeline", min=0, max=1, step=1, initial_value=0)
+            self.current = gui.add_markdown("")
+            self.image = gui.add_image(draw_detections(_blank(), []), format="jpeg", visible=False)
+            self.context = gui.add_markdown("")
+            self.close_button = gui.add_button("Close viewer")
+        self.session_dir: Path | None = None
+        self.events: list[Any] = []
+        self.timeline.on_update(lambda _: self.show(int(self.timeline.value)))
+        self.close_button.on_click(lambda _: self.close())
+
+    def open(self, session_dir: Path) -> None:
+        events = read_events(session_dir)
+        if not events:
+            raise WorkbenchError(f"{session_dir.name} has no events")
+        self.session_dir = session_dir
+        self.events = events
+        s = session_summary(session_dir)
+        self.title.content = (
+            f"**{escape(s['id'])}** (read-only) · {escape(s['result'])}  \n{escape(s['instruction'])}  \n"
+            f"<sub>{len(events)} events · drag the timeline to scrub</sub>"
+        )
+        last = len(events) - 1
+        self.timeline.max = max(1, last)
+        self.folder.visible = True
+        if int(self.timeline.value) == last:
+            self.show(last)
+        else:
+            self.timeline.value = last
+
+    def show(self, i: int) -> None:
+        if not self.events:
+            return
+        i = max(0, min(i, len(self.events) - 1))
+        e = self.events[i]
+        self.current.content = (
+            f"**event {i + 1}/{len(self.events)}** · {code(e.kind)}  \n{describe_event(e)}"
+        )
+        frame_event = next(
+            (
+                x
+                for x in reversed(self.events[: i + 1])
+                if x.kind == "subgoal_finished" and x.observation and x.observation.frame_path
+            ),
+            None,
+        )
+        if frame_event is not None:
+            rgb = load_frame(self.session_dir, frame_event.observation.frame_path)
+            if rgb is not None:
+                self.image.image = draw_detections(
+                    rgb, frame_event.observation.detections, width=480
+                )
+                self.image.visible = True
+        else:
+            self.image.visible = False
+        lo = max(0, i - 7)
+        self.context.content = "  \n".join(
+            ("**→** " if j == i else "") + f"<sub>{j + 1}</sub> " + describe_event(self.events[j])
+            for j in range(lo, i + 1)
+        )
+
+    def close(self) -> None:
+        self.folder.visible = False
+        self.events = []
+        self.session_dir = None
+
+
+def _blank() -> Any:
+    import numpy as np
+
+    return np.full((240, 320, 3), 235, np.uint8)
+
+
+class SessionsPanel:
+    """Builds the Sessions controls in the current GUI container."""
+
+    def __init__(
+        self,
+        gui: Any,
+        sessions_root: Callable[[], Path],
+        current: Callable[[], Path | None],
+        notify: Notify,
+    ) -> None:
+        self.gui = gui
+        self.sessions_root = sessions_root
+        self.current = current
+        self.notify = notify
+        self.export_button = gui.add_button(
+            "Export", hint="download session.json, transcript.md and the frames (zip)"
+        )
+        self.recent = gui.add_dropdown(
+            "Recent sessions", options=["(none yet)"], initial_value="(none yet)"
+        )
+        self.open_button = gui.add_button("Open", hint="view the chosen session read-only")
+        self.refresh_button = gui.add_button("Refresh")
+        self.listing = gui.add_markdown("")
+        self.viewer = SessionViewer(gui)
+        self._paths: dict[str, Path] = {}
+        self.last_export: tuple[str, bytes] | None = None
+        self.export_button.on_click(self._on_export)
+        self.open_button.on_click(self._on_open)
+        self.refresh_button.on_click(lambda _: self.refresh())
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Re-read the list of recent sessions (called after every episode, too)."""
+        paths = recent_sessions(self.sessions_root())
+        self._paths = {}
+        lines = []
+        for p in paths:
+            s = session_summary(p)
+            label = f"{p.name} · {shorten(s['instruction'], 40)}"
+            self._paths[label] = p
+            lines.append(
+                f"<sub>{escape(p.name)} · {escape(s['result'])} · {escape(shorten(s['instruction'], 60))}</sub>"
+            )
+        options = list(self._paths) or ["(none yet)"]
+        self.recent.options = options
+        if self.recent.value not in options:
+            self.recent.value = options[0]
+        self.listing.content = "  \n".join(lines) or "_no sessions yet_"
+
+    def _on_export(self, event: Any) -> None:
+        directory = self.current()
+        if directory is None or not (directory / "events.jsonl").is_file():
+            self.notify(event.client, "Nothing to export", "plan an instruction first", "warning")
+            return
+        try:
+            name, data = export_zip(directory)
+        except WorkbenchError as e:
+            self.notify(event.client, "Export failed", str(e), "error")
+            return
+        self.last_export = (name, data)
+        clients = [event.client] if event.client is not None else []
+        for c in clients:
+            c.send_file_download(name, data, save_immediately=True)
+
+    def _on_open(self, event: Any) -> None:
+        path = self._paths.get(self.recent.value)
+        if path is None:
+            self.notify(
+                event.client, "No session chosen", "run an episode first, then Refresh", "warning"
+            )
+            return
+        try:
+            self.viewer.open(path)
+        except WorkbenchError as e:
+            self.notify(event.client, "Cannot open session", str(e), "error")
