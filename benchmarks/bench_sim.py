@@ -71,7 +71,9 @@ def main() -> None:
     def episode():
         world.reset(0)
         for a, o, rec in EPISODE:
-            out = world.execute(Subgoal(action=a, object=o, receptacle=rec), on_motion=frames.append)
+            out = world.execute(
+                Subgoal(action=a, object=o, receptacle=rec), on_motion=frames.append
+            )
             assert out.success, out
             world.observe()
 

@@ -111,8 +111,15 @@ def bursts(times: list[float], gap_ms: float = 300.0) -> list[list[float]]:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--episodes", type=int, default=20)
+    ap.add_argument("--episodes", type=int, default=20, help="episodes for the memory figure")
+    ap.add_argument(
+        "--watched", type=int, default=2, help="episodes at normal speed for latency and rate"
+    )
+    ap.add_argument("--viewport", default="1600x1000", help="browser window, WIDTHxHEIGHT")
+    ap.add_argument("--no-follow", action="store_true", help="switch the follow camera off")
+    ap.add_argument("--dpr", type=float, help="fix the 3D view's pixel ratio (viser's fixedDpr)")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--verbose", action="store_true", help="print every event's latency")
     args = ap.parse_args(argv)
     if not Path(CHROMIUM).exists():
         print(f"skipped: {CHROMIUM} not found", file=sys.stderr)
@@ -135,12 +142,17 @@ def main(argv: list[str] | None = None) -> int:
         if kind == "status" and item.detail:
             text = item.detail
         elif kind == "subgoal_finished":
-            text = f"step {item.index + 1} · {item.subgoal} · {'done' if item.success else 'failed'}"
+            text = (
+                f"step {item.index + 1} · {item.subgoal} · {'done' if item.success else 'failed'}"
+            )
         if text:
             with lock:
                 published.append((time.time() * 1000, text))
 
     app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
+    if args.no_follow:
+        app.scene_view.follow = False
+        app.run_panel.follow.value = False
     live.subscribe(note)
     live.start()
     live.wait_ready(120)
@@ -148,36 +160,53 @@ def main(argv: list[str] | None = None) -> int:
     profile = tempfile.mkdtemp(prefix="bench-chromium-")
     try:
         with sync_playwright() as p:
+            width, height = (int(v) for v in args.viewport.lower().split("x"))
             ctx = p.chromium.launch_persistent_context(
-                profile, executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS, viewport={"width": 1600, "height": 1000}
+                profile,
+                executable_path=CHROMIUM,
+                headless=True,
+                args=CHROMIUM_ARGS,
+                viewport={"width": width, "height": height},
             )
             page = ctx.new_page()
             page.add_init_script(INIT_JS)
-            page.goto(f"http://127.0.0.1:{app.port}")
+            query = f"?fixedDpr={args.dpr}" if args.dpr else ""
+            page.goto(f"http://127.0.0.1:{app.port}/{query}")
             page.get_by_role("button", name="Plan", exact=True).wait_for(timeout=30_000)
             time.sleep(4.0)  # SwiftShader compiles shaders once the meshes arrive
 
-            # 1 + 2: one episode at normal speed, with the page watching.
-            with lock:
-                published.clear()
-            page.evaluate("window.__muts = []; window.__pose = []")
-            outcome = episode(live)
-            time.sleep(1.0)
-            muts: list[list[Any]] = page.evaluate("window.__muts")
-            pose: list[float] = page.evaluate("window.__pose")
-            latencies = []
-            for t0, text in published:
-                hit = next((t for t, s in muts if t >= t0 - 5 and text in s), None)
-                if hit is not None:
-                    latencies.append(max(0.0, hit - t0))
-            motion = [b for b in bursts(pose) if len(b) >= 8]
-            rates = [(len(b) - 1) / ((b[-1] - b[0]) / 1000) for b in motion if b[-1] > b[0]]
-            results["episode_outcome"] = outcome
+            # 1 + 2: episodes at normal speed, with the page watching.
+            latencies: list[float] = []
+            rates: list[float] = []
+            events = 0
+            outcomes = []
+            for _ in range(args.watched):
+                with lock:
+                    published.clear()
+                page.evaluate("window.__muts = []; window.__pose = []")
+                outcomes.append(episode(live))
+                time.sleep(1.0)
+                muts: list[list[Any]] = page.evaluate("window.__muts")
+                pose: list[float] = page.evaluate("window.__pose")
+                with lock:
+                    sent = list(published)
+                events += len(sent)
+                for t0, text in sent:
+                    hit = next((t for t, s in muts if t >= t0 - 5 and text in s), None)
+                    if hit is not None:
+                        latencies.append(max(0.0, hit - t0))
+                        if args.verbose:
+                            print(f"{hit - t0:7.1f} ms  {text}", file=sys.stderr)
+                motion = [b for b in bursts(pose) if len(b) >= 8]
+                rates += [(len(b) - 1) / ((b[-1] - b[0]) / 1000) for b in motion if b[-1] > b[0]]
+            results["watched_outcomes"] = outcomes
             results["latency_ms"] = {
                 "samples": len(latencies),
-                "of_events": len(published),
+                "of_events": events,
                 "median": round(statistics.median(latencies), 1) if latencies else None,
-                "p90": round(statistics.quantiles(latencies, n=10)[-1], 1) if len(latencies) >= 10 else None,
+                "p90": round(statistics.quantiles(latencies, n=10)[-1], 1)
+                if len(latencies) >= 10
+                else None,
                 "max": round(max(latencies), 1) if latencies else None,
                 "target_median": 100,
             }
@@ -190,10 +219,9 @@ def main(argv: list[str] | None = None) -> int:
 
             # 3: memory over many episodes (fast: no pauses), the page still connected.
             live.set_speed(10.0)
-            episode(live)
+            outcomes = [episode(live)]
             gc.collect()
             first = rss_mb()
-            outcomes = []
             t0 = time.perf_counter()
             for _ in range(args.episodes - 1):
                 outcomes.append(episode(live))
@@ -206,8 +234,8 @@ def main(argv: list[str] | None = None) -> int:
                 "after_last": round(last, 1),
                 "growth": round(last - first, 1),
                 "target_growth": 50,
-                "succeeded": sum(o == "succeeded" for o in outcomes) + 1,
-                "wall_s_per_episode": round((time.perf_counter() - t0) / max(1, len(outcomes)), 2),
+                "succeeded": sum(o == "succeeded" for o in outcomes),
+                "wall_s_per_episode": round((time.perf_counter() - t0) / max(1, args.episodes - 1), 2),
             }
             ctx.close()
     finally:
@@ -226,9 +254,15 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(results, indent=2))
     else:
         lat, rate, mem = results["latency_ms"], results["pose_rate_hz"], results["memory_mb"]
-        print(f"event → page latency: median {lat['median']} ms, p90 {lat['p90']} ms, max {lat['max']} ms ({lat['samples']}/{lat['of_events']} events)")
-        print(f"3D pose updates during motion: median {rate['median']} Hz, min {rate['min']} Hz over {rate['bursts']} bursts")
-        print(f"server memory: {mem['after_first']} MB after 1 episode, {mem['after_last']} MB after {mem['episodes']} (growth {mem['growth']} MB)")
+        print(
+            f"event → page latency: median {lat['median']} ms, p90 {lat['p90']} ms, max {lat['max']} ms ({lat['samples']}/{lat['of_events']} events)"
+        )
+        print(
+            f"3D pose updates during motion: median {rate['median']} Hz, min {rate['min']} Hz over {rate['bursts']} bursts"
+        )
+        print(
+            f"server memory: {mem['after_first']} MB after 1 episode, {mem['after_last']} MB after {mem['episodes']} (growth {mem['growth']} MB)"
+        )
         print("targets met" if ok else "TARGETS MISSED")
     return 0 if ok else 1
 

@@ -73,6 +73,7 @@ furniture:                      # required, at least one entry
         max_items: null              # optional cap on the number of objects
         overhang: false              # only the object's centre must lie in the region
         link: base                   # base, or drawer for a drawer's contents
+        walled: false                # open-top box (sink basin, bin): seen over its front wall
     initial: {open: false, on: false}   # start open (openables) / switched on (toggleables)
 
 objects:                        # required, at least one entry

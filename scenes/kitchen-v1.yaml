@@ -101,7 +101,7 @@ objects:
   - {type: Tomato, id: Tomato_1, candidates: [CounterTop_1, DiningTable_1, Fridge_1], weights: [2, 2, 1]}
   - {type: Lettuce, id: Lettuce_1, candidates: [CounterTop_2, DiningTable_1, Fridge_1], weights: [2, 2, 1]}
   - {type: Egg, id: Egg_1, candidates: [Fridge_1, CounterTop_1, DiningTable_1], weights: [1, 2, 2]}
-  - {type: Mug, id: Mug_1, candidates: [CounterTop_1, DiningTable_1, CoffeeMachine_1]}
+  - {type: Mug, id: Mug_1, candidates: [CounterTop_1, DiningTable_1, CounterTop_2]}
   - {type: Mug, id: Mug_2, candidates: [Cabinet_1, Cabinet_2, DiningTable_1, Shelf_1], dirty: true}
   - {type: Cup, id: Cup_1, candidates: [CounterTop_2, DiningTable_1, Cabinet_2], weights: [3, 3, 1]}
   - {type: Bowl, id: Bowl_1, candidates: [CounterTop_1, DiningTable_1, Cabinet_3], weights: [2, 2, 1], dirty: true}

@@ -71,7 +71,8 @@ def test_each_failure_kind_is_recovered(run_episode, kind) -> None:
     result, runner = run_episode(instruction, inject=[kind])
     assert any(e.kind == "failure_injected" for e in runner.log.events), "the failure never fired"
     assert result["success"], result["stop_reason"]
-    assert result["replans"] >= 1
+    # Recovered through VSR: a re-plan, or a redo when another instance is in view.
+    assert result["replans"] + result["redos"] >= 1
 
 
 SUITE = suite_tasks("kitchen-v1")

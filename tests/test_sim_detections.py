@@ -47,6 +47,7 @@ def test_apple_in_the_closed_fridge_is_not_detected_until_opened(world: KitchenW
     assert "Apple" not in obs.visible_types
     assert by_instance(obs)["Fridge_1"].attributes == {"open": False}
     assert world.execute(sg("Open", "Fridge")).success
+    assert "Apple" in world.observe().visible_types
     out = world.execute(sg("Pickup", "Apple"))
     assert out.success
     obs = world.observe()

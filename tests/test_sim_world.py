@@ -78,7 +78,12 @@ def test_same_seed_same_scene_and_identical_frame(world: KitchenWorld) -> None:
 
 
 def test_episode_replays_identically_after_another_episode(world: KitchenWorld) -> None:
-    plan = [("Pickup", "Knife"), ("Slice", "Apple"), ("Put", "Knife", "CounterTop"), ("Open", "Fridge")]
+    plan = [
+        ("Pickup", "Knife"),
+        ("Slice", "Apple"),
+        ("Put", "Knife", "CounterTop"),
+        ("Open", "Fridge"),
+    ]
 
     def run() -> list:
         world.reset(3)

@@ -30,6 +30,10 @@ def stdout_to_stderr() -> Iterator[None]:
         yield
     finally:
         sys.stdout.flush()
+        with contextlib.suppress(Exception):  # C-level buffers (pybullet's banner) go to stderr too
+            import ctypes
+
+            ctypes.CDLL(None).fflush(None)
         os.dup2(saved, 1)
         os.close(saved)
 

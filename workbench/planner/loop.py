@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import base64
 import difflib
+import re
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -37,11 +38,17 @@ from workbench.core.events import (
 from workbench.core.types import Observation, Plan, QAPair, Subgoal, Vocabulary
 from workbench.llm.protocol import ChatModel, ChatRequest, ImagePart, Message, TextPart
 from workbench.planner.grounding import Grounder
-from workbench.planner.parsing import parse_plan, parse_qa, parse_verdict
+from workbench.planner.parsing import ParsedPlan, parse_plan, parse_qa, parse_verdict
 from workbench.planner.variants import Variant
 from workbench.prompts import PromptLibrary
 
 Emit = Callable[[Any], None]
+
+_NOTHING_LEFT = re.compile(
+    r"\b(no (more |further )?(steps?|subgoals?) (remain|left|are needed)|nothing (is )?left to do|"
+    r"task is (already )?(complete|done|finished))\b",
+    re.I,
+)
 
 
 @dataclass(frozen=True)
@@ -329,9 +336,11 @@ class SocraticLoop:
         try:
             parsed = parse_plan(reply, self.vocab.actions, self.grounder)
         except PlanParseError as e:
-            self.emit(Notice(level="error", message=f"re-plan unusable: {e}"))
-            self._finish(False, "re-plan output unusable")
-            return
+            if not _NOTHING_LEFT.search(reply):
+                self.emit(Notice(level="error", message=f"re-plan unusable: {e}"))
+                self._finish(False, "re-plan output unusable")
+                return
+            parsed = ParsedPlan([], ["the re-planner says no steps remain"])
         st.replans += 1
         new_plan = Plan(
             version=st.plan.version + 1,

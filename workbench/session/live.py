@@ -31,8 +31,7 @@ import queue
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from enum import StrEnum
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +44,25 @@ from workbench.core.errors import (
     WorkbenchError,
 )
 from workbench.core.events import Notice
-from workbench.core.types import Detection
+from workbench.session.live_items import (
+    BASE_CHUNK_DELAY_S,
+    BASE_MOTION_INTERVAL_S,
+    BASE_STEP_DELAY_S,
+    BUSY,
+    MAX_SPEED,
+    CommandRefused,
+    EpisodeOpened,
+    LiveConfig,
+    SceneGeometry,
+    SceneLoaded,
+    Status,
+    StatusChanged,
+    WorldShown,
+    current_parts,
+    failure_kinds,
+    scene_geometry,
+    scene_ids,
+)
 from workbench.session.runner import (
     EpisodeConfig,
     EpisodeRunner,
@@ -55,112 +72,6 @@ from workbench.session.runner import (
 )
 
 logger = logging.getLogger(__name__)
-
-MAX_SPEED = 10.0
-"""At this speed (or above) there are no pauses between steps, chunks or motion frames."""
-
-BASE_STEP_DELAY_S = 0.6
-"""Pause between subgoals during Run at speed 1."""
-BASE_CHUNK_DELAY_S = 0.02
-"""The offline reasoner's pause between streamed chunks at speed 1."""
-BASE_MOTION_INTERVAL_S = 1 / 30
-"""Wall-clock time given to each motion frame at speed 1 (30 frames a second)."""
-
-
-class Status(StrEnum):
-    """What the live session is doing; shown in the browser's ``Status`` line."""
-
-    IDLE = "idle"
-    PLANNING = "planning"
-    READY = "ready"
-    RUNNING = "running"
-    PAUSED = "paused"
-    REPLANNING = "re-planning"
-    SUCCEEDED = "succeeded"
-    FAILED = "failed"
-
-
-BUSY = frozenset({Status.PLANNING, Status.RUNNING, Status.REPLANNING})
-"""States in which the runner thread is working and a new Plan is refused."""
-
-
-class CommandRefused(WorkbenchError):
-    """A command that cannot be carried out now; ``str(e)`` says why, in one line."""
-
-
-@dataclass(frozen=True)
-class StatusChanged:
-    """The session's status changed."""
-
-    status: Status
-    detail: str = ""
-    """One line for the person: the step being executed, why it failed, ..."""
-    kind: str = "status"
-
-
-@dataclass(frozen=True)
-class SceneGeometry:
-    """What the 3D view draws: the world's mesh parts and its door/drawer joints."""
-
-    parts: list[Any]
-    """``workbench.sim.MeshPart``-like: instance, link, mesh, rgba, position, orientation, visible."""
-    joints: list[Any] = field(default_factory=list)
-    """``workbench.sim.JointInfo``-like: instance, name, kind, parent/child link, origin, axis."""
-    movable_types: set[str] = field(default_factory=set)
-    """Types that can move (pickupable objects); the agent moves too. The rest is fixed."""
-
-
-@dataclass(frozen=True)
-class SceneLoaded:
-    """A world was built: its id and its geometry for the 3D view (sent once per scene)."""
-
-    scene: str
-    geometry: Any
-    """Whatever the world offers for drawing (see :func:`scene_geometry`), or ``None``."""
-    kind: str = "scene"
-
-
-@dataclass(frozen=True)
-class EpisodeOpened:
-    """A Plan opened a new episode in its own session directory."""
-
-    session_id: str
-    session_dir: Path
-    instruction: str
-    kind: str = "episode"
-
-
-@dataclass(frozen=True)
-class WorldShown:
-    """The world as it is now (after a build, a reset or a step): its parts and maybe a frame."""
-
-    parts: list[Any] | None
-    """Every mesh part with its current pose, colour and visibility (see :class:`SceneGeometry`)."""
-    rgb: Any = None
-    """``(h, w, 3)`` uint8, or ``None`` if the world could not be observed."""
-    detections: list[Detection] = field(default_factory=list)
-    reset: bool = True
-    """True when this follows a reset: the browser clears the episode's panels."""
-    kind: str = "world"
-
-
-@dataclass(frozen=True)
-class LiveConfig:
-    """How a live session builds its worlds and episodes."""
-
-    scene: str = "kitchen-v1"
-    seed: int = 0
-    model: ModelConfig = field(default_factory=ModelConfig)
-    variant: str = "socratic"
-    sessions_root: Path | None = None
-    """Where episodes are written (``sessions/`` of the repository when ``None``)."""
-    prompts_dir: str | None = None
-    """The prompt templates the episodes use (the repository's ``prompts/`` when ``None``)."""
-    speed: float = 1.0
-    width: int = 320
-    height: int = 240
-    max_replans: int = 8
-    max_retries: int = 2
 
 
 @dataclass(frozen=True)
@@ -182,35 +93,6 @@ def _default_world_factory(scene: str, config: LiveConfig) -> Any:
     from workbench.sim import load_world
 
     return load_world(scene, width=config.width, height=config.height, seed=config.seed)
-
-
-def scene_geometry(world: Any) -> SceneGeometry | None:
-    """The world's mesh parts and joints, if it describes itself for viewers."""
-    meshes = getattr(world, "meshes", None)
-    if not callable(meshes):
-        return None
-    joints = getattr(world, "articulations", None)
-    movable = set(world.vocabulary().pickupable_types)
-    return SceneGeometry(list(meshes()), list(joints()) if callable(joints) else [], movable)
-
-
-def current_parts(world: Any) -> list[Any] | None:
-    """Every mesh part with its current pose, colour and visibility (``None`` if unavailable)."""
-    meshes = getattr(world, "meshes", None)
-    return list(meshes()) if callable(meshes) else None
-
-
-def failure_kinds() -> list[str]:
-    """The registered failure kinds, for the Inject dropdown."""
-    from workbench.sim import FAILURES
-
-    return list(FAILURES.keys())
-
-
-def scene_ids() -> list[str]:
-    from workbench.sim import SCENES
-
-    return list(SCENES.keys())
 
 
 class LiveSession:

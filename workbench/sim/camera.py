@@ -127,7 +127,9 @@ class EgoCamera:
             apos, aquat = c.getBasePositionAndOrientation(self.scene.agent_body)
             c.resetBasePositionAndOrientation(self.scene.agent_body, [0.0, 0.0, -20.0], aquat)
             try:
-                _, _, _, _, raw = c.getCameraImage(w, h, view, proj, renderer=p.ER_TINY_RENDERER, shadow=0)
+                _, _, _, _, raw = c.getCameraImage(
+                    w, h, view, proj, renderer=p.ER_TINY_RENDERER, shadow=0
+                )
             finally:
                 c.resetBasePositionAndOrientation(self.scene.agent_body, apos, aquat)
             seg = np.asarray(raw, dtype=np.int32).reshape(h, w)

@@ -26,7 +26,6 @@ from workbench.core.world import MotionCallback
 from workbench.sim import placement, rules
 from workbench.sim.controller import Controller, Hooks
 from workbench.sim.kitchen import quat_yaw, rot2
-from workbench.sim.motion import Mover
 
 if TYPE_CHECKING:
     from workbench.sim.world import KitchenWorld
@@ -129,7 +128,7 @@ class DoorClosed(FailureKind):
 class _DoorClosed(Hooks):
     def on_arrival(self, ctl: Controller, subgoal: Subgoal, instance: str) -> FailureReason | None:
         if instance in ctl.scene.furniture and ctl.state.furniture[instance].open:
-            ctl.swing(Mover(ctl.scene, ctl.state, None, instance), instance, False)
+            ctl.swing(ctl.mover_for(instance), instance, False)
             ctl.state.touched.add(instance)
             self.detail = f"{instance} swung shut just before the Put"
         return None
@@ -197,7 +196,7 @@ class _Moved(Hooks):
         if not places:
             return
         fid, spot = places[int(self.rng.integers(len(places)))]
-        mover = Mover(ctl.scene, ctl.state, None, instance)
+        mover = ctl.mover_for(instance)
         if ctl.state.furniture[fid].open:
             ctl.swing(mover, fid, False)
         if ctl.scene.furniture[fid].joint is not None:
@@ -262,7 +261,7 @@ def drop(ctl: Controller, oid: str, jitter: float) -> str:
                     landed is None or spot.position[2] > landed[1].position[2]
                 ):
                     landed = (fid, spot)
-    mover = Mover(sc, st, None, oid)
+    mover = ctl.mover_for(oid)
     if landed is not None:
         ctl.place(mover, oid, landed[1], landed[0])
         return landed[0]

@@ -120,9 +120,11 @@ def evaluate_goal(v: View, goal: Goal) -> GoalReport:
 
 def _task_conditions(v: View, goal: Goal, task: str) -> list[tuple[str, bool]]:
     base = goal.object_target
-    sliced = goal.object_sliced and not rules.is_sliced_piece(base)
-    target = rules.SLICED_TYPES.get(base, base + "Sliced") if sliced else base
-    src = rules.source_of_sliced(base) if rules.is_sliced_piece(base) else base
+    sliced = goal.object_sliced
+    if rules.is_sliced_piece(base):
+        src, target = rules.source_of_sliced(base) or base, base
+    else:
+        src, target = base, (rules.SLICED_TYPES.get(base, base + "Sliced") if sliced else base)
     st = v.state
     r = goal.parent_target
     out: list[tuple[str, bool]] = []
@@ -176,7 +178,7 @@ def _task_conditions(v: View, goal: Goal, task: str) -> list[tuple[str, bool]]:
             )
         )
     if sliced:
-        out.extend(_sliced_conditions(v, src or base, 2 if task == "Pick Two" else 1))
+        out.extend(_sliced_conditions(v, src, 2 if task == "Pick Two" else 1))
     return out
 
 

@@ -43,7 +43,7 @@ from workbench.core.types import (
     Vocabulary,
 )
 from workbench.core.world import MotionCallback, World
-from workbench.sim import assets, placement, rules
+from workbench.sim import assets, furniture, placement, rules
 from workbench.sim.camera import EgoCamera
 from workbench.sim.controller import Controller
 from workbench.sim.failures import FAILURES
@@ -149,6 +149,7 @@ class KitchenWorld:
         self.grid = NavGrid(self.scene)
         self.controller = Controller(self.scene, self.camera, self.grid)
         self._closed = False
+        self._link_meshes: dict[tuple[str, str], list] = {}
 
     # ------------------------------------------------------------------ protocol
 
@@ -228,17 +229,18 @@ class KitchenWorld:
         order = [int(k) for k in rng.choice(len(ids), size=len(ids), replace=False, p=w)]
         lo, hi = self.spec.randomisation.object_yaw_deg
         jitter = math.radians(float(rng.uniform(lo, hi)))
+        yaw = placement.base_yaw(sc, oid) + jitter
         for k in order:
             regs = list(placement.regions_of(sc, ids[k]))
-            for start in [int(rng.integers(len(regs)))] if regs else []:
-                for r in regs[start:] + regs[:start]:
-                    spot = placement.find_spot(
-                        sc, st, r, oid, placement.base_yaw(sc, oid) + jitter, rng=rng
-                    )
-                    if spot is not None:
-                        sc.set_pose(oid, spot.position, spot.orientation)
-                        st.objects[oid].parent, st.objects[oid].region = ids[k], r.name
-                        return
+            if not regs:
+                continue
+            start = int(rng.integers(len(regs)))
+            for r in regs[start:] + regs[:start]:
+                spot = placement.find_spot(sc, st, r, oid, yaw, rng=rng)
+                if spot is not None:
+                    sc.set_pose(oid, spot.position, spot.orientation)
+                    st.objects[oid].parent, st.objects[oid].region = ids[k], r.name
+                    return
         raise SceneFileError(f"{self.spec.path}: no room for {oid} in any of its candidates {ids}")
 
     def _place_agent(self, rng: np.random.Generator) -> None:
@@ -408,7 +410,12 @@ class KitchenWorld:
     # ------------------------------------------------------------------ for viewers
 
     def meshes(self) -> list[MeshPart]:
-        """Every mesh with its current pose and colour (objects, furniture links, agent, room)."""
+        """Every mesh with its current pose and colour (objects, furniture links, agent, room).
+
+        The trimesh objects are built once and shared between calls: copy one before changing it.
+        Poses of objects and the agent then follow ``MotionFrame.bodies``; furniture links follow
+        ``MotionFrame.joints`` through :meth:`articulations`.
+        """
         sc, st, c = self.scene, self.state, self.scene.client
         out: list[MeshPart] = []
         for fid in sorted(sc.furniture):
@@ -417,7 +424,10 @@ class KitchenWorld:
             for link in fur.model.links:
                 pos, quat = sc.link_pose(fur.body, fur.links[link.name])
                 ind = fur.model.indicator
-                for mesh, rgba in assets.link_meshes(link):
+                key = (fid, link.name)
+                if key not in self._link_meshes:
+                    self._link_meshes[key] = furniture.link_meshes(link)
+                for mesh, rgba in self._link_meshes[key]:
                     if ind is not None and ind[0] == link.name:
                         rgba = ind[1] if fs.on else ind[2]
                     out.append(

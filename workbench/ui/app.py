@@ -20,6 +20,7 @@ import collections
 import logging
 import queue
 import threading
+import time
 from typing import Any
 
 import viser
@@ -35,6 +36,9 @@ from workbench.ui.sessions_panel import SessionsPanel
 logger = logging.getLogger(__name__)
 
 _STOP = object()
+MOTION_HZ = 25.0
+"""At most this many 3D pose batches a second: enough to look smooth, and it leaves a software
+renderer time to show the panels' updates promptly."""
 _COLOURS = {"error": "red", "warning": "yellow", "info": "blue"}
 
 
@@ -141,24 +145,35 @@ class WorkbenchApp:
 
     # -- render thread ---------------------------------------------------------------------
     def _render_loop(self) -> None:
+        pending: tuple[dict[str, Any], dict[str, Any], Any] | None = None
+        last_motion = 0.0
+        period = 1.0 / MOTION_HZ
         while True:
-            item = self._inbox.get()
-            batch = [item]
-            while len(batch) < 2000:
+            wait = None if pending is None else last_motion + period - time.perf_counter()
+            try:
+                if wait is None:
+                    first = self._inbox.get()
+                elif wait > 0:
+                    first = self._inbox.get(timeout=wait)
+                else:
+                    first = self._inbox.get_nowait()
+                batch = [first]
+            except queue.Empty:
+                batch = []
+            while batch and len(batch) < 2000:
                 try:
                     batch.append(self._inbox.get_nowait())
                 except queue.Empty:
                     break
-            motion: dict[str, Any] = {}
-            target: Any = None
-            joints: dict[str, Any] = {}
             for it in batch:
                 if it is _STOP:
                     return
                 if getattr(it, "kind", None) == "motion":
-                    motion.update(it.bodies)
-                    joints.update(it.joints)
-                    target = it.target
+                    if pending is None:
+                        pending = ({}, {}, None)
+                    pending[0].update(it.bodies)
+                    pending[1].update(it.joints)
+                    pending = (pending[0], pending[1], it.target)
                     self.counts["motion"] += 1
                     self.handled_seq = max(self.handled_seq, it.seq)
                     continue
@@ -168,8 +183,10 @@ class WorkbenchApp:
                     logger.exception("rendering %s failed", getattr(it, "kind", it))
             try:
                 self.reasoning.flush()
-                if motion or joints:
-                    self.scene_view.apply(motion, joints, target)
+                now = time.perf_counter()
+                if pending is not None and now - last_motion >= period:
+                    self.scene_view.apply(*pending)
+                    pending, last_motion = None, now
             except Exception:  # noqa: BLE001
                 logger.exception("render pass failed")
 

@@ -46,14 +46,17 @@ def cmd_serve(args: argparse.Namespace) -> int:
     def _stop(*_: Any) -> None:
         stop.set()
 
-    previous = signal.signal(signal.SIGTERM, _stop)
+    # Ctrl-C and SIGTERM both end the wait below (SIGINT explicitly: a shell that starts the
+    # server in the background leaves SIGINT ignored).
+    previous = {sig: signal.signal(sig, _stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         while not stop.wait(0.5):
             pass
     except KeyboardInterrupt:
         pass
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         _say("stopping: finishing the open episode…")
         with stdout_to_stderr():
             live.close()

@@ -20,7 +20,9 @@ import numpy as np
 import trimesh
 import viser.transforms as tf
 
-FOLLOW_HZ = 10.0
+FOLLOW_HZ = 4.0
+FOLLOW_MOVE_M = 0.35
+FOLLOW_TURN_RAD = math.radians(15)
 WALL_CUTAWAY_M = 0.35
 """Walls are drawn this high, so that no wall hides the room from the camera."""
 _EPS = 1e-5
@@ -40,6 +42,14 @@ def _se3(position: Any, quat_xyzw: Any) -> tf.SE3:
 
 def _rgb(rgba: Any) -> tuple[int, int, int]:
     return (int(round(255 * rgba[0])), int(round(255 * rgba[1])), int(round(255 * rgba[2])))
+
+
+def _flat_coloured(mesh: trimesh.Trimesh, rgba: Any) -> trimesh.Trimesh:
+    """One vertex triple per face (flat shading) and a vertex colour (no scipy needed)."""
+    tri = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)].reshape(-1, 3)
+    faces = np.arange(len(tri), dtype=np.int64).reshape(-1, 3)
+    colours = np.tile(np.array([*_rgb(rgba), 255], dtype=np.uint8), (len(tri), 1))
+    return trimesh.Trimesh(tri, faces, vertex_colors=colours, process=False)
 
 
 def _node(name: str) -> str:
@@ -81,6 +91,7 @@ class SceneView:
         self._agent_pose: tuple[np.ndarray, float] | None = None
         self.follow = True
         self._last_follow = 0.0
+        self._follow_at: tuple[np.ndarray, float] | None = None
         self.target: str | None = None
         self.pose_updates = 0
         """Render passes that moved something (for tests and benchmarks)."""
@@ -158,10 +169,7 @@ class SceneView:
                 verts[:, 2] = np.minimum(verts[:, 2], verts[:, 2].min() + WALL_CUTAWAY_M)
                 m = trimesh.Trimesh(verts, m.faces, process=False)
         m.apply_transform(_se3(part.position, part.orientation).as_matrix())
-        m = trimesh.Trimesh(m.vertices, m.faces, process=False)
-        m.unmerge_vertices()
-        m.visual.face_colors = np.array([[*_rgb(part.rgba), 255]] * len(m.faces), dtype=np.uint8)
-        return m
+        return _flat_coloured(m, part.rgba)
 
     def _add_link(self, key: tuple[str, str], parts: list[Any], pose: tf.SE3) -> _Link:
         frame = self.scene.add_frame(
@@ -194,9 +202,7 @@ class SceneView:
                 np.asarray(p.mesh.vertices), np.asarray(p.mesh.faces), process=False
             )
             m.apply_transform(local.as_matrix())
-            m.unmerge_vertices()
-            m.visual.face_colors = np.array([[*_rgb(p.rgba), 255]] * len(m.faces), dtype=np.uint8)
-            meshes.append(m)
+            meshes.append(_flat_coloured(m, p.rgba))
         h = self.scene.add_mesh_trimesh(
             f"{frame.name}/mesh",
             trimesh.util.concatenate(meshes),
@@ -345,16 +351,27 @@ class SceneView:
 
     # -- camera ----------------------------------------------------------------------------
     def _follow_camera(self) -> None:
+        """Keep the browsers' cameras over the agent's shoulder.
+
+        The camera moves only once the agent has gone some way or turned (and at most
+        :data:`FOLLOW_HZ` times a second): a calm view, and every camera move makes the browser
+        re-render, which a software renderer pays for dearly.
+        """
         if not self.follow or self._agent_pose is None:
             return
         now = time.perf_counter()
         if now - self._last_follow < 1 / FOLLOW_HZ:
             return
-        self._last_follow = now
         pos, yaw = self._agent_pose
+        if self._follow_at is not None:
+            moved = float(np.linalg.norm(pos[:2] - self._follow_at[0][:2]))
+            turned = abs((yaw - self._follow_at[1] + math.pi) % (2 * math.pi) - math.pi)
+            if moved < FOLLOW_MOVE_M and turned < FOLLOW_TURN_RAD:
+                return
+        self._last_follow = now
+        self._follow_at = (pos.copy(), yaw)
         fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
         left = np.array([-fwd[1], fwd[0], 0.0])
-        # Over the agent's shoulder, high enough to see what it reaches for.
         eye = pos - 1.9 * fwd + 0.9 * left + np.array([0.0, 0.0, 2.5])
         look = pos + 1.3 * fwd + np.array([0.0, 0.0, 0.7])
         for client in self.server.get_clients().values():
@@ -365,6 +382,7 @@ class SceneView:
     def set_follow(self, on: bool) -> None:
         self.follow = on
         self._last_follow = 0.0
+        self._follow_at = None
         if on:
             self._follow_camera()
 
@@ -383,4 +401,5 @@ class SceneView:
             client.camera.look_at = (0.0, 0.0, 0.6)
         if self.follow and self._agent_pose is not None:
             self._last_follow = 0.0
+            self._follow_at = None
             self._follow_camera()

@@ -38,10 +38,10 @@ PICKUPABLE: frozenset[str] = _expand(
 MOVABLE_RECEPTACLES: tuple[str, ...] = ("Bowl", "Box", "Cup", "Mug", "Plate", "Pan", "Pot")
 """Receptacles that can themselves be carried (the Stack task's containers)."""
 
-OPENABLE: frozenset[str] = frozenset({"Fridge", "Microwave", "Cabinet", "Drawer", "Safe", "Box"})
+OPENABLE: frozenset[str] = words("Fridge Microwave Cabinet Drawer Safe Box")
 """Receptacles that must be opened before something goes in (and are closed again after)."""
 
-SLICEABLE: frozenset[str] = frozenset({"Apple", "Bread", "Lettuce", "Potato", "Tomato"})
+SLICEABLE: frozenset[str] = words("Apple Bread Lettuce Potato Tomato")
 """Types that a knife turns into ``<Type>Sliced`` pieces."""
 
 HEATABLE: frozenset[str] = words("Apple Bread Cup Egg Mug Plate Potato Tomato")

@@ -16,29 +16,10 @@ from functools import lru_cache
 from workbench.llm.offline import affordances as af
 from workbench.llm.offline import lexicon as lx
 
-SLICE_NOUNS = frozenset(
-    {"slice", "piece", "chunk", "wedge", "half", "bit", "segment", "portion", "quarter", "section"}
-)
-SLICE_ADJ = frozenset({"sliced", "cut", "chopped", "diced", "halved", "quartered", "slice"})
-QUANTITY_NOUNS = frozenset(
-    {
-        "bar",
-        "set",
-        "box",
-        "head",
-        "roll",
-        "bottle",
-        "pair",
-        "couple",
-        "loaf",
-        "bunch",
-        "stack",
-        "pile",
-        "pack",
-        "packet",
-        "can",
-        "jar",
-    }
+SLICE_NOUNS = af.words("slice piece chunk wedge half bit segment portion quarter section")
+SLICE_ADJ = af.words("sliced cut chopped diced halved quartered slice")
+QUANTITY_NOUNS = af.words(
+    "bar set box head roll bottle pair couple loaf bunch stack pile pack packet can jar"
 )
 NUMBER_WORDS = {
     "one": 1,
@@ -68,9 +49,7 @@ VERBS = (
     rinse clean scrub examine inspect look study view observe check read use"""
     )
 )
-_ROLE_STOP = frozenset(
-    {"and", "or", "then", "while", "after", "before", "but", "so", "is", "are", "it", "them"}
-)
+_ROLE_STOP = af.words("and or then while after before but so is are it them")
 
 
 _IRREGULAR = {"cds": "cd", "dvds": "dvd", "knifes": "knife", "tvs": "tv", "mice": "mouse"}
@@ -400,28 +379,15 @@ def find_mentions(
 
 _TABLE_KINDS = (
     (
-        frozenset(
-            {
-                "small",
-                "little",
-                "side",
-                "end",
-                "night",
-                "bedside",
-                "corner",
-                "short",
-                "tiny",
-                "tiered",
-            }
-        ),
+        af.words("small little side end night bedside corner short tiny tiered"),
         ("SideTable", "DiningTable", "CoffeeTable"),
     ),
     (
-        frozenset({"coffee", "center", "centre", "low", "living", "glass"}),
+        af.words("coffee center centre low living glass"),
         ("CoffeeTable", "SideTable", "DiningTable"),
     ),
     (
-        frozenset({"kitchen", "dining", "round", "big", "large", "long", "dinner"}),
+        af.words("kitchen dining round big large long dinner"),
         ("DiningTable", "SideTable", "CoffeeTable"),
     ),
 )

@@ -341,19 +341,8 @@ _add("Painting", "painting", "picture")
 SYNONYMS: dict[str, tuple[str, ...]] = dict(_SYN)
 """Phrase → candidate types (first preferred)."""
 
-NATURALLY_PLURAL: frozenset[str] = frozenset(
-    {
-        "keys",
-        "tissues",
-        "shelves",
-        "drawers",
-        "cabinets",
-        "counters",
-        "sinks",
-        "microwaves",
-        "boots",
-        "scissors",
-    }
+NATURALLY_PLURAL: frozenset[str] = words(
+    "keys tissues shelves drawers cabinets counters sinks microwaves boots scissors"
 )
 """Words that end in -s without meaning "more than one"."""
 
@@ -387,22 +376,8 @@ EXAMINE_WORDS: frozenset[str] = (
     looks study studying view viewing observe observing check checking read reading see
     illuminate illuminating""")
 )
-TWO_WORDS: frozenset[str] = frozenset(
-    {
-        "two",
-        "2",
-        "both",
-        "pair",
-        "couple",
-        "another",
-        "second",
-        "twice",
-        "all",
-        "each",
-        "several",
-        "multiple",
-        "some",
-    }
+TWO_WORDS: frozenset[str] = words(
+    "two 2 both pair couple another second twice all each several multiple some"
 )
 
 TAKE_VERBS: frozenset[str] = (

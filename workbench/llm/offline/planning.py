@@ -21,19 +21,7 @@ KNIFE_HABITS: tuple[str, ...] = ("feasible", "expert")
 does, which includes the fridge before cooling and closed cupboards that the rules refuse."""
 
 _EXPERT_RESTS = (
-    frozenset(
-        {
-            "CounterTop",
-            "DiningTable",
-            "SideTable",
-            "CoffeeTable",
-            "Desk",
-            "SinkBasin",
-            "GarbageCan",
-            "Shelf",
-            "Dresser",
-        }
-    )
+    af.words("CounterTop DiningTable SideTable CoffeeTable Desk SinkBasin GarbageCan Shelf Dresser")
     | af.OPENABLE
 )
 

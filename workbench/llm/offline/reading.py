@@ -18,7 +18,7 @@ DIRECTIONAL = frozenset(
     {"to", "into", "onto", "towards", "toward", "in to", "on to", "over to", "up to"}
 )
 """Prepositions of motion: even after "take", they name a destination."""
-DEST_ROLES = frozenset({"in", "on", "at", "to"})
+DEST_ROLES = af.words("in on at to")
 """Relations that can name where something goes."""
 APPLIANCE_OF = {"Heat": "Microwave", "Cool": "Fridge", "Clean": "SinkBasin"}
 """The appliance each state change uses (it is a tool, not the destination)."""

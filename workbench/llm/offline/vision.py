@@ -17,38 +17,11 @@ from workbench.llm.offline.canonical import parse_call
 CONTAINERS: tuple[str, ...] = ("Fridge", "Cabinet", "Drawer", "Microwave", "Safe", "Box")
 """Closed things an object can hide in."""
 
-_FOOD = frozenset(
-    {
-        "Apple",
-        "Tomato",
-        "Lettuce",
-        "Potato",
-        "Bread",
-        "Egg",
-        "WineBottle",
-        "AppleSliced",
-        "TomatoSliced",
-        "LettuceSliced",
-        "PotatoSliced",
-        "BreadSliced",
-    }
+_FOOD = af.words(
+    "Apple Tomato Lettuce Potato Bread Egg WineBottle AppleSliced TomatoSliced LettuceSliced PotatoSliced BreadSliced"
 )
-_SMALL_TOOLS = frozenset(
-    {
-        "Fork",
-        "Spoon",
-        "Knife",
-        "ButterKnife",
-        "Ladle",
-        "Spatula",
-        "KeyChain",
-        "CreditCard",
-        "Pen",
-        "Pencil",
-        "CD",
-        "Watch",
-        "CellPhone",
-    }
+_SMALL_TOOLS = af.words(
+    "Fork Spoon Knife ButterKnife Ladle Spatula KeyChain CreditCard Pen Pencil CD Watch CellPhone"
 )
 _SURFACES = ("CounterTop", "DiningTable", "SideTable", "CoffeeTable", "Desk", "Shelf", "Dresser")
 
@@ -116,8 +89,8 @@ def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
 def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     """Judge a failed subgoal against what is visible.
 
-    What the hand holds comes from the frame when a held object is in view; the held object can
-    be out of frame (the camera faces a fridge), so otherwise the robot's belief stands.
+    What the hand holds comes from the frame: the held object is carried in view. Only an empty
+    frame (nothing recognisable at all) falls back on the robot's belief.
     """
     sg = parse_call(subgoal_text or "")
     if sg is None:
@@ -134,7 +107,9 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     believed = (held_text or "").strip()
     if believed.lower() in ("", "nothing", "none", "(nothing)", "empty", "(none)"):
         believed = ""
-    holding = held_seen or ([believed] if believed else [])
+    # The camera carries the held object in view, so a frame showing the scene but nothing in
+    # hand means the hand is empty, whatever the robot believes (a grasp can slip unnoticed).
+    holding = held_seen if (held_seen or dets) else ([believed] if believed else [])
     surface = next((s for s in _SURFACES if s in seen), "")
     base = {"held": holding, "surface": surface}
     o, r, act = sg.object, sg.receptacle, sg.action
@@ -345,9 +320,7 @@ def _look_put(
     )
 
 
-_ONE_SLOT = frozenset(
-    {"CoffeeMachine", "Toaster", "ToiletPaperHanger", "HandTowelHolder", "TowelHolder"}
-)
+_ONE_SLOT = af.words("CoffeeMachine Toaster ToiletPaperHanger HandTowelHolder TowelHolder")
 """Receptacles with room for one thing."""
 
 
