@@ -235,7 +235,9 @@ def main(argv: list[str] | None = None) -> int:
                 "growth": round(last - first, 1),
                 "target_growth": 50,
                 "succeeded": sum(o == "succeeded" for o in outcomes),
-                "wall_s_per_episode": round((time.perf_counter() - t0) / max(1, args.episodes - 1), 2),
+                "wall_s_per_episode": round(
+                    (time.perf_counter() - t0) / max(1, args.episodes - 1), 2
+                ),
             }
             ctx.close()
     finally:

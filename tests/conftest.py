@@ -28,7 +28,12 @@ def run_episode(kitchen, offline_model, tmp_path):
 
     def go(instruction: str, **kw):
         cfg = EpisodeConfig(instruction=instruction, **kw)
-        runner = EpisodeRunner(cfg, world=kitchen, model=offline_model, session_dir=tmp_path / f"s{len(list(tmp_path.iterdir()))}")
+        runner = EpisodeRunner(
+            cfg,
+            world=kitchen,
+            model=offline_model,
+            session_dir=tmp_path / f"s{len(list(tmp_path.iterdir()))}",
+        )
         return runner.run(), runner
 
     return go

@@ -15,19 +15,34 @@ CHILLED = "Put a chilled apple slice on the dining table"
 def wb(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
     return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *args], capture_output=True, text=True, timeout=timeout, env=env
+        [sys.executable, "-m", "workbench.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
     )
 
 
 def test_run_json_succeeds(tmp_path) -> None:
-    p = wb("run", "--scene", "kitchen-v1", "--instruction", CHILLED, "--json", "--out", str(tmp_path / "s"))
+    p = wb(
+        "run",
+        "--scene",
+        "kitchen-v1",
+        "--instruction",
+        CHILLED,
+        "--json",
+        "--out",
+        str(tmp_path / "s"),
+    )
     assert p.returncode == 0, p.stderr[-2000:]
     out = json.loads(p.stdout)
     for key in ("success", "plan", "steps", "replans", "llm_calls", "session_dir", "final_state"):
         assert key in out
     assert out["success"] is True
     assert {"action", "object", "receptacle"} == set(out["plan"][0])
-    assert {"id", "type", "parent", "open", "on", "sliced", "hot", "cold", "clean", "held"} <= set(out["final_state"][0])
+    assert {"id", "type", "parent", "open", "on", "sliced", "hot", "cold", "clean", "held"} <= set(
+        out["final_state"][0]
+    )
     assert (tmp_path / "s" / "events.jsonl").is_file()
     assert "Traceback" not in p.stderr
 
@@ -54,7 +69,14 @@ def test_bad_input_exits_2_with_one_line(args, message) -> None:
 
 
 def test_unreachable_goal_exits_1(tmp_path) -> None:
-    p = wb("run", "--instruction", "Put the laptop on the dining table", "--json", "--out", str(tmp_path / "s"))
+    p = wb(
+        "run",
+        "--instruction",
+        "Put the laptop on the dining table",
+        "--json",
+        "--out",
+        str(tmp_path / "s"),
+    )
     assert p.returncode == 1, p.stderr[-1500:]
     out = json.loads(p.stdout)
     assert out["success"] is False
@@ -76,4 +98,7 @@ def test_run_task_from_suite(tmp_path) -> None:
     p = wb("run", "--task", "cool-01", "--json", "--out", str(tmp_path / "s"))
     assert p.returncode == 0, p.stderr[-1500:]
     out = json.loads(p.stdout)
-    assert out["task_id"] == "cool-01" and out["goal_conditions"]["satisfied"] == out["goal_conditions"]["total"]
+    assert (
+        out["task_id"] == "cool-01"
+        and out["goal_conditions"]["satisfied"] == out["goal_conditions"]["total"]
+    )

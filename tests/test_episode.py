@@ -82,7 +82,9 @@ SAMPLE = [t for i, t in enumerate(SUITE) if i % 20 < 3]
 @pytest.mark.parametrize("task", SAMPLE, ids=[t.id for t in SAMPLE])
 def test_offline_reasoner_completes_suite_tasks(run_episode, task) -> None:
     result, _ = run_episode(task.instruction, goal=task.goal, seed=task.seed, task_id=task.id)
-    assert result["success"], f"{task.instruction}: {result['stop_reason']} {result['goal_conditions']}"
+    assert result["success"], (
+        f"{task.instruction}: {result['stop_reason']} {result['goal_conditions']}"
+    )
 
 
 def test_export_load_export_is_identical(run_episode, tmp_path) -> None:

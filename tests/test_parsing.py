@@ -11,8 +11,21 @@ from workbench.planner.loop import describe_changes
 from workbench.planner.parsing import parse_plan, parse_qa, parse_verdict
 
 TYPES = [
-    "Apple", "AppleSliced", "Knife", "ButterKnife", "DiningTable", "Fridge", "CounterTop",
-    "CoffeeMachine", "Mug", "SinkBasin", "Faucet", "Microwave", "DeskLamp", "Potato", "Cabinet",
+    "Apple",
+    "AppleSliced",
+    "Knife",
+    "ButterKnife",
+    "DiningTable",
+    "Fridge",
+    "CounterTop",
+    "CoffeeMachine",
+    "Mug",
+    "SinkBasin",
+    "Faucet",
+    "Microwave",
+    "DeskLamp",
+    "Potato",
+    "Cabinet",
 ]
 G = Grounder(TYPES)
 
@@ -45,8 +58,12 @@ def test_trailing_commentary_ends_the_plan() -> None:
 
 
 def test_grounding_free_text_names() -> None:
-    assert plan("1. Put(Mug, coffee maker)\n2. Open(refrigerator)\n3. Put(apple slice, the table)") == [
-        "Put(Mug, CoffeeMachine)", "Open(Fridge)", "Put(AppleSliced, DiningTable)",
+    assert plan(
+        "1. Put(Mug, coffee maker)\n2. Open(refrigerator)\n3. Put(apple slice, the table)"
+    ) == [
+        "Put(Mug, CoffeeMachine)",
+        "Open(Fridge)",
+        "Put(AppleSliced, DiningTable)",
     ]
     assert G.ground("appel").type == "Apple"
     assert G.ground("sliced apple").type == "AppleSliced"
@@ -70,9 +87,13 @@ def test_no_plan_is_a_clear_error(text: str) -> None:
 
 
 def test_qa_pairs() -> None:
-    pairs = parse_qa("Q1: What first?\nA1: The knife.\n**Q2:** Then?\n**A2:** Slice\nthe apple.\nQuestion 3: x\nAnswer 3: y")
+    pairs = parse_qa(
+        "Q1: What first?\nA1: The knife.\n**Q2:** Then?\n**A2:** Slice\nthe apple.\nQuestion 3: x\nAnswer 3: y"
+    )
     assert [(p.question, p.answer) for p in pairs] == [
-        ("What first?", "The knife."), ("Then?", "Slice the apple."), ("x", "y"),
+        ("What first?", "The knife."),
+        ("Then?", "Slice the apple."),
+        ("x", "y"),
     ]
 
 
@@ -94,7 +115,10 @@ def test_verdicts(text: str, valid: bool, visible: bool | None) -> None:
 
 
 def test_describe_changes() -> None:
-    a = [Subgoal(action="Put", object="Apple", receptacle="Fridge"), Subgoal(action="Close", object="Fridge")]
+    a = [
+        Subgoal(action="Put", object="Apple", receptacle="Fridge"),
+        Subgoal(action="Close", object="Fridge"),
+    ]
     b = [Subgoal(action="Open", object="Fridge"), *a]
     assert describe_changes(a, b, offset=4) == ["inserted Open(Fridge) as step 5"]
     assert describe_changes(a, a) == ["no change"]

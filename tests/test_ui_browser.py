@@ -181,7 +181,9 @@ def test_inject_door_closed_shows_a_vsr_card_and_a_revised_plan(
     page.get_by_text("VSR · step", exact=False).first.wait_for(timeout=90_000)
     other.close()  # closing a tab mid-run does not stop the run
     page.get_by_text("Revision:", exact=False).first.wait_for(timeout=60_000)
-    page.get_by_text("VSR · step", exact=False).first.evaluate("e => e.scrollIntoView({block: 'start'})")
+    page.get_by_text("VSR · step", exact=False).first.evaluate(
+        "e => e.scrollIntoView({block: 'start'})"
+    )
     time.sleep(0.3)
     shot(page, "02-failed-step-vsr")
     set_speed(page, 10)

@@ -83,7 +83,11 @@ class _Progress:
             for i, p in enumerate(e.pairs, 1):
                 _say(f"  Q{i}: {p.question}\n  A{i}: {p.answer}")
         elif k == "plan":
-            head = "Plan" if e.plan.version == 1 else f"Revised plan v{e.plan.version} (resume at step {e.start_index + 1})"
+            head = (
+                "Plan"
+                if e.plan.version == 1
+                else f"Revised plan v{e.plan.version} (resume at step {e.start_index + 1})"
+            )
             _say(f"{head}:")
             for i, sg in enumerate(e.plan.subgoals, 1):
                 _say(f"  {i:2d}. {sg}")
@@ -117,7 +121,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
     task = find_task(args.task, args.scene) if args.task else None
-    instruction = args.instruction if args.instruction is not None else (task.instruction if task else None)
+    instruction = (
+        args.instruction if args.instruction is not None else (task.instruction if task else None)
+    )
     if instruction is None:
         raise ConfigError("give --instruction TEXT or --task ID")
     config = EpisodeConfig(
@@ -156,14 +162,24 @@ def cmd_scenes(args: argparse.Namespace) -> int:
             counts: dict[str, int] = {}
             for s in states:
                 counts[s.type] = counts.get(s.type, 0) + 1
-            out.append({"id": sid, "actions": vocab.actions, "objects": counts, "types": vocab.object_types})
+            out.append(
+                {
+                    "id": sid,
+                    "actions": vocab.actions,
+                    "objects": counts,
+                    "types": vocab.object_types,
+                }
+            )
             world.close()
     if args.json:
         print(json.dumps(out, indent=2))
     else:
         for s in out:
             print(f"{s['id']}: actions {', '.join(s['actions'])}")
-            print("  objects: " + ", ".join(f"{t}×{n}" if n > 1 else t for t, n in sorted(s["objects"].items())))
+            print(
+                "  objects: "
+                + ", ".join(f"{t}×{n}" if n > 1 else t for t, n in sorted(s["objects"].items()))
+            )
     return EXIT_OK
 
 
@@ -175,7 +191,15 @@ def cmd_prompts(args: argparse.Namespace) -> int:
     for name in lib.names():
         try:
             t = lib.get(name)
-            rows.append({"name": name, "purpose": t.purpose, "hash": t.hash, "placeholders": list(t.placeholders), "description": t.description})
+            rows.append(
+                {
+                    "name": name,
+                    "purpose": t.purpose,
+                    "hash": t.hash,
+                    "placeholders": list(t.placeholders),
+                    "description": t.description,
+                }
+            )
         except WorkbenchError as e:
             rows.append({"name": name, "error": str(e)})
     if args.show:
@@ -189,7 +213,9 @@ def cmd_prompts(args: argparse.Namespace) -> int:
         if "error" in r:
             print(f"  {r['name']:10s} INVALID: {r['error']}")
         else:
-            print(f"  {r['name']:10s} {r['hash']}  {{{', '.join(r['placeholders'])}}}  {r['description']}")
+            print(
+                f"  {r['name']:10s} {r['hash']}  {{{', '.join(r['placeholders'])}}}  {r['description']}"
+            )
     return EXIT_OK if all("error" not in r for r in rows) else EXIT_BAD_INPUT
 
 
@@ -197,7 +223,10 @@ Command = Callable[[argparse.Namespace], int]
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="workbench", description="Socratic Workbench: zero-shot LLM task planning, made visible.")
+    p = argparse.ArgumentParser(
+        prog="workbench",
+        description="Socratic Workbench: zero-shot LLM task planning, made visible.",
+    )
     sub = p.add_subparsers(dest="command", required=True)
 
     run = sub.add_parser("run", help="plan and execute one instruction headless")
@@ -206,7 +235,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--task", help="a suite task id instead of an instruction (e.g. cool-01)")
     run.add_argument("--seed", type=int)
     run.add_argument("--variant", default="socratic", help="socratic, static, no-std or cot")
-    run.add_argument("--inject", action="append", metavar="KIND[@N]", help="arm a failure (repeatable)")
+    run.add_argument(
+        "--inject", action="append", metavar="KIND[@N]", help="arm a failure (repeatable)"
+    )
     run.add_argument("--max-replans", type=int, default=8)
     run.add_argument("--max-retries", type=int, default=2)
     run.add_argument("--out", help="session directory (default: a new folder under sessions/)")

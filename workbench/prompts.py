@@ -92,11 +92,15 @@ def parse_template(text: str, origin: str = "<text>", path: Path | None = None) 
     """Parse and validate template text; ``origin`` names it in errors."""
     m = _FRONT.match(text.replace("\r\n", "\n"))
     if not m:
-        raise PromptError(f"{origin}: missing front matter (a '---' block with name and placeholders)")
+        raise PromptError(
+            f"{origin}: missing front matter (a '---' block with name and placeholders)"
+        )
     try:
         meta = yaml.safe_load(m.group(1)) or {}
     except yaml.YAMLError as e:
-        raise PromptError(f"{origin}: front matter is not valid YAML ({e.__class__.__name__})") from None
+        raise PromptError(
+            f"{origin}: front matter is not valid YAML ({e.__class__.__name__})"
+        ) from None
     if not isinstance(meta, dict):
         raise PromptError(f"{origin}: front matter must be a mapping")
     try:
@@ -164,7 +168,9 @@ class PromptLibrary:
             raise PromptError(f"cannot read prompt {path}: {e.__class__.__name__}") from None
         tpl = parse_template(text, origin=str(path), path=path)
         if tpl.name != name:
-            raise PromptError(f"{path}: front matter name {tpl.name!r} does not match the file name")
+            raise PromptError(
+                f"{path}: front matter name {tpl.name!r} does not match the file name"
+            )
         return tpl
 
     def validate_all(self) -> list[PromptTemplate]:

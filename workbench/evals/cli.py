@@ -62,7 +62,9 @@ def cmd_plans(args: argparse.Namespace) -> int:
     from workbench.evals.plans import PlanEvalConfig, evaluate_plans
 
     records = load_records(args.dataset, args.limit)
-    cfg = PlanEvalConfig(variant=args.variant, model=_model_dict(args), prompts_dir=args.prompts_dir)
+    cfg = PlanEvalConfig(
+        variant=args.variant, model=_model_dict(args), prompts_dir=args.prompts_dir
+    )
     report = evaluate_plans(records, cfg, workers=args.workers, progress=_Bar("plans"))
     _emit(report, args)
     return _gate(report, args)

@@ -80,7 +80,8 @@ def relax(seq: Sequence[Triple]) -> list[Triple]:
         window = steps[i + 1 : j if j is not None else len(steps)]
         put_before = any(s[0] == "Put" and s[2] == o and s[1] not in TOOLS for s in steps[:i])
         used = any(
-            (s[0] == "Put" and s[2] == o and s[1] not in TOOLS) or (s[0] in ("ToggleOn", "ToggleOff") and s[1] == o)
+            (s[0] == "Put" and s[2] == o and s[1] not in TOOLS)
+            or (s[0] in ("ToggleOn", "ToggleOff") and s[1] == o)
             for s in window
         )
         if not put_before and not used:
@@ -127,7 +128,9 @@ def error_categories(
     if pred == expert:
         return []
     errs: list[str] = []
-    if vocabulary is not None and any(o not in vocabulary or (r is not None and r not in vocabulary) for _, o, r in pred):
+    if vocabulary is not None and any(
+        o not in vocabulary or (r is not None and r not in vocabulary) for _, o, r in pred
+    ):
         errs.append("hallucinated_object")
     cp, ce = Counter(pred), Counter(expert)
     if cp == ce:

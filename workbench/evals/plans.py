@@ -59,14 +59,22 @@ def _worker_init(cfg: PlanEvalConfig) -> None:
     _WORKER["model"] = _make_model(cfg)
 
 
-def evaluate_record(record: AlfredRecord, cfg: PlanEvalConfig, model: Any, vocab: Vocabulary) -> dict[str, Any]:
+def evaluate_record(
+    record: AlfredRecord, cfg: PlanEvalConfig, model: Any, vocab: Vocabulary
+) -> dict[str, Any]:
     responses: list[LLMResponse] = []
 
     def emit(e: Any) -> None:
         if isinstance(e, LLMResponse):
             responses.append(e)
 
-    loop = SocraticLoop(model, PromptLibrary(cfg.prompts_dir), VARIANTS.get(cfg.variant), _VocabularyOnly(vocab), emit)
+    loop = SocraticLoop(
+        model,
+        PromptLibrary(cfg.prompts_dir),
+        VARIANTS.get(cfg.variant),
+        _VocabularyOnly(vocab),
+        emit,
+    )
     expert = as_triples(record.expert_subgoals)
     pred: list[tuple[str, str, str | None]] | None
     error = None
@@ -114,7 +122,9 @@ def evaluate_plans(
             if progress:
                 progress(i + 1, len(records))
     else:
-        with ProcessPoolExecutor(max_workers=workers, initializer=_worker_init, initargs=(cfg,)) as pool:
+        with ProcessPoolExecutor(
+            max_workers=workers, initializer=_worker_init, initargs=(cfg,)
+        ) as pool:
             for i, res in enumerate(pool.map(_run_one, records, chunksize=8)):
                 results.append(res)
                 if progress:
@@ -126,13 +136,19 @@ def _acc(rows: list[dict[str, Any]], key: str) -> float:
     return round(sum(1 for r in rows if r[key]) / len(rows), 4) if rows else 0.0
 
 
-def build_report(results: list[dict[str, Any]], cfg: PlanEvalConfig, wall_s: float) -> dict[str, Any]:
+def build_report(
+    results: list[dict[str, Any]], cfg: PlanEvalConfig, wall_s: float
+) -> dict[str, Any]:
     by_type: dict[str, Any] = {}
     order = [t for t in TASK_TYPES if any(r["task_type"] == t for r in results)]
     order += sorted({r["task_type"] for r in results} - set(order))
     for t in order:
         rows = [r for r in results if r["task_type"] == t]
-        by_type[t] = {"n": len(rows), "subgoal_acc": _acc(rows, "exact"), "relaxed_acc": _acc(rows, "relaxed")}
+        by_type[t] = {
+            "n": len(rows),
+            "subgoal_acc": _acc(rows, "exact"),
+            "relaxed_acc": _acc(rows, "relaxed"),
+        }
     errors: dict[str, int] = {}
     for r in results:
         for c in r["errors"]:

@@ -53,7 +53,11 @@ def markdown(report: dict[str, Any]) -> str:
             f"# Closed-loop suite `{report['suite']}` — variant `{report['variant']}`, inject rate {report.get('inject_rate', 0)}",
             "",
             f"{report['n']} episodes; SR {_pct(report['sr'])}%, GC {_pct(report['gc'])}%"
-            + (f", Subgoal ACC {_pct(report['subgoal_acc'])}%" if report.get("subgoal_acc") is not None else "")
+            + (
+                f", Subgoal ACC {_pct(report['subgoal_acc'])}%"
+                if report.get("subgoal_acc") is not None
+                else ""
+            )
             + f"; {report['replans']} re-plans, {report['llm_calls']} LLM calls, {report['tokens']} tokens, {report['wall_s']} s.",
             "",
             "| Task type | n | SR | GC | Subgoal ACC | steps | re-plans |",
@@ -84,7 +88,10 @@ def chart(report: dict[str, Any], path: Path) -> None:
         series.append(("paper: Socratic (GPT-4o)", [PAPER_TABLE2.get(t, (0, 0))[1] for t in types]))
         title = f"Plan accuracy by task type ({report['variant']})"
     else:
-        series = [("SR", [rows[t]["sr"] * 100 for t in types]), ("GC", [rows[t]["gc"] * 100 for t in types])]
+        series = [
+            ("SR", [rows[t]["sr"] * 100 for t in types]),
+            ("GC", [rows[t]["gc"] * 100 for t in types]),
+        ]
         title = f"Suite {report.get('suite')} by task type ({report['variant']})"
     fig, ax = plt.subplots(figsize=(9, 4.2), dpi=110)
     width = 0.8 / len(series)
@@ -127,11 +134,15 @@ def load_report(path: Path | str) -> dict[str, Any]:
     return data
 
 
-def compare(a: dict[str, Any], b: dict[str, Any]) -> list[tuple[str, str, float | None, float | None]]:
+def compare(
+    a: dict[str, Any], b: dict[str, Any]
+) -> list[tuple[str, str, float | None, float | None]]:
     """Rows ``(scope, metric, a, b)`` for every headline metric, overall and by task type."""
     kind = a.get("kind", "plans")
     metrics = [m for m in HEADLINE.get(kind, ()) if m in a or m in b]
-    rows: list[tuple[str, str, float | None, float | None]] = [("all", m, a.get(m), b.get(m)) for m in metrics]
+    rows: list[tuple[str, str, float | None, float | None]] = [
+        ("all", m, a.get(m), b.get(m)) for m in metrics
+    ]
     types = list(dict.fromkeys(list(a["by_task_type"]) + list(b["by_task_type"])))
     for t in types:
         ra, rb = a["by_task_type"].get(t, {}), b["by_task_type"].get(t, {})
@@ -154,5 +165,7 @@ def regressions(baseline: dict[str, Any], current: dict[str, Any], tolerance: fl
         if scope != "all" or base is None or cur is None:
             continue
         if cur < base - tolerance:
-            out.append(f"{m} dropped from {_pct(base)}% to {_pct(cur)}% (tolerance {100 * tolerance:.1f} points)")
+            out.append(
+                f"{m} dropped from {_pct(base)}% to {_pct(cur)}% (tolerance {100 * tolerance:.1f} points)"
+            )
     return out

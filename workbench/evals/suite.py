@@ -66,7 +66,9 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     )
     with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
         root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
-        runner = EpisodeRunner(ecfg, world=env[f"world:{task.scene}"], model=env["model"], session_dir=root / task.id)
+        runner = EpisodeRunner(
+            ecfg, world=env[f"world:{task.scene}"], model=env["model"], session_dir=root / task.id
+        )
         result = runner.run()
     gc = result["goal_conditions"] or {"satisfied": 0, "total": 0}
     expert = getattr(task, "expert", None)
@@ -86,7 +88,9 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         "injected": sum(1 for e in runner.log.events if e.kind == "failure_injected"),
         "stop_reason": result["stop_reason"],
         "plan_exact": (
-            exact_match([s.as_triple() for s in predicted_v1], [tuple(x) for x in expert]) if expert else None
+            exact_match([s.as_triple() for s in predicted_v1], [tuple(x) for x in expert])
+            if expert
+            else None
         ),
     }
 
@@ -120,7 +124,9 @@ def evaluate_suite(
                 progress(i + 1, len(todo))
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            for i, row in enumerate(pool.map(_run_in_worker, [(t, cfg) for t in todo], chunksize=1)):
+            for i, row in enumerate(
+                pool.map(_run_in_worker, [(t, cfg) for t in todo], chunksize=1)
+            ):
                 rows.append(row)
                 if progress:
                     progress(i + 1, len(todo))
@@ -140,7 +146,9 @@ def _block(rows: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def build_suite_report(rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float) -> dict[str, Any]:
+def build_suite_report(
+    rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float
+) -> dict[str, Any]:
     types = list(dict.fromkeys(r["task_type"] for r in rows))
     head = _block(rows)
     return {

@@ -25,8 +25,12 @@ def register_suite(evs: Any, common: Any, emit: Any, gate: Any) -> None:
         if args.limit:
             tasks = tasks[: args.limit]
         report = evaluate_suite(
-            cfg, workers=args.workers, tasks=tasks, progress=_Bar("suite"),
-            executor=args.executor, ray_address=args.ray_address,
+            cfg,
+            workers=args.workers,
+            tasks=tasks,
+            progress=_Bar("suite"),
+            executor=args.executor,
+            ray_address=args.ray_address,
         )
         emit(report, args)
         return gate(report, args)

@@ -46,65 +46,158 @@ def natural(type_name: str) -> str:
 
 # (object, destination, sliced) per task type; the kitchen holds every type named here.
 _PICK = [
-    ("Apple", "DiningTable", False), ("Mug", "CounterTop", False), ("Book", "DiningTable", False),
-    ("CellPhone", "CounterTop", False), ("Potato", "Fridge", False), ("Bowl", "DiningTable", False),
-    ("Spoon", "Drawer", False), ("Tomato", "SinkBasin", False), ("Egg", "Fridge", False),
-    ("Plate", "CounterTop", False), ("SaltShaker", "DiningTable", False), ("Pan", "StoveBurner", False),
-    ("Bread", "GarbageCan", True), ("Kettle", "StoveBurner", False), ("Fork", "SinkBasin", False),
-    ("Lettuce", "DiningTable", True), ("PepperShaker", "Cabinet", False), ("Cup", "Cabinet", False),
-    ("DishSponge", "GarbageCan", False), ("Mug", "CoffeeMachine", False),
+    ("Apple", "DiningTable", False),
+    ("Mug", "CounterTop", False),
+    ("Book", "DiningTable", False),
+    ("CellPhone", "CounterTop", False),
+    ("Potato", "Fridge", False),
+    ("Bowl", "DiningTable", False),
+    ("Spoon", "Drawer", False),
+    ("Tomato", "SinkBasin", False),
+    ("Egg", "Fridge", False),
+    ("Plate", "CounterTop", False),
+    ("SaltShaker", "DiningTable", False),
+    ("Pan", "StoveBurner", False),
+    ("Bread", "GarbageCan", True),
+    ("Kettle", "StoveBurner", False),
+    ("Fork", "SinkBasin", False),
+    ("Lettuce", "DiningTable", True),
+    ("PepperShaker", "Cabinet", False),
+    ("Cup", "Cabinet", False),
+    ("DishSponge", "GarbageCan", False),
+    ("Mug", "CoffeeMachine", False),
 ]
 _EXAMINE = [
-    ("Book", False), ("CellPhone", False), ("Mug", False), ("Bowl", False), ("Plate", False),
-    ("Book", False), ("CellPhone", False), ("Mug", False), ("Bowl", False), ("Plate", False),
-    ("Book", False), ("CellPhone", False), ("Mug", False), ("Bowl", False), ("Plate", False),
-    ("Book", False), ("CellPhone", False), ("Mug", False), ("Bowl", False), ("Plate", False),
+    ("Book", False),
+    ("CellPhone", False),
+    ("Mug", False),
+    ("Bowl", False),
+    ("Plate", False),
+    ("Book", False),
+    ("CellPhone", False),
+    ("Mug", False),
+    ("Bowl", False),
+    ("Plate", False),
+    ("Book", False),
+    ("CellPhone", False),
+    ("Mug", False),
+    ("Bowl", False),
+    ("Plate", False),
+    ("Book", False),
+    ("CellPhone", False),
+    ("Mug", False),
+    ("Bowl", False),
+    ("Plate", False),
 ]
 _CLEAN = [
-    ("Mug", "CoffeeMachine", False), ("Plate", "DiningTable", False), ("Bowl", "CounterTop", False),
-    ("Fork", "DiningTable", False), ("Spoon", "Drawer", False), ("Knife", "CounterTop", False),
-    ("Cup", "Cabinet", False), ("Pan", "StoveBurner", False), ("Pot", "StoveBurner", False),
-    ("DishSponge", "CounterTop", False), ("Egg", "Fridge", False), ("Lettuce", "DiningTable", False),
-    ("Apple", "CounterTop", True), ("Tomato", "DiningTable", True), ("ButterKnife", "Drawer", False),
-    ("Ladle", "CounterTop", False), ("Spatula", "DiningTable", False), ("Mug", "Cabinet", False),
-    ("Potato", "Fridge", True), ("Plate", "Cabinet", False),
+    ("Mug", "CoffeeMachine", False),
+    ("Plate", "DiningTable", False),
+    ("Bowl", "CounterTop", False),
+    ("Fork", "DiningTable", False),
+    ("Spoon", "Drawer", False),
+    ("Knife", "CounterTop", False),
+    ("Cup", "Cabinet", False),
+    ("Pan", "StoveBurner", False),
+    ("Pot", "StoveBurner", False),
+    ("DishSponge", "CounterTop", False),
+    ("Egg", "Fridge", False),
+    ("Lettuce", "DiningTable", False),
+    ("Apple", "CounterTop", True),
+    ("Tomato", "DiningTable", True),
+    ("ButterKnife", "Drawer", False),
+    ("Ladle", "CounterTop", False),
+    ("Spatula", "DiningTable", False),
+    ("Mug", "Cabinet", False),
+    ("Potato", "Fridge", True),
+    ("Plate", "Cabinet", False),
 ]
 _HEAT = [
-    ("Potato", "DiningTable", False), ("Apple", "CounterTop", False), ("Mug", "CoffeeMachine", False),
-    ("Bread", "DiningTable", True), ("Egg", "CounterTop", False), ("Tomato", "SinkBasin", True),
-    ("Cup", "DiningTable", False), ("Plate", "CounterTop", False), ("Potato", "GarbageCan", True),
-    ("Apple", "Fridge", True), ("Mug", "DiningTable", False), ("Egg", "SinkBasin", False),
-    ("Bread", "CounterTop", True), ("Tomato", "DiningTable", False), ("Potato", "CounterTop", False),
-    ("Apple", "DiningTable", True), ("Cup", "CounterTop", False), ("Mug", "CounterTop", False),
-    ("Potato", "Fridge", False), ("Egg", "DiningTable", False),
+    ("Potato", "DiningTable", False),
+    ("Apple", "CounterTop", False),
+    ("Mug", "CoffeeMachine", False),
+    ("Bread", "DiningTable", True),
+    ("Egg", "CounterTop", False),
+    ("Tomato", "SinkBasin", True),
+    ("Cup", "DiningTable", False),
+    ("Plate", "CounterTop", False),
+    ("Potato", "GarbageCan", True),
+    ("Apple", "Fridge", True),
+    ("Mug", "DiningTable", False),
+    ("Egg", "SinkBasin", False),
+    ("Bread", "CounterTop", True),
+    ("Tomato", "DiningTable", False),
+    ("Potato", "CounterTop", False),
+    ("Apple", "DiningTable", True),
+    ("Cup", "CounterTop", False),
+    ("Mug", "CounterTop", False),
+    ("Potato", "Fridge", False),
+    ("Egg", "DiningTable", False),
 ]
 _COOL = [
-    ("Apple", "DiningTable", True), ("Lettuce", "CounterTop", False), ("Tomato", "DiningTable", False),
-    ("Potato", "CounterTop", True), ("Mug", "CoffeeMachine", False), ("Bread", "DiningTable", True),
-    ("Bowl", "CounterTop", False), ("Cup", "DiningTable", False), ("Egg", "CounterTop", False),
-    ("Pan", "StoveBurner", False), ("Pot", "DiningTable", False), ("Plate", "CounterTop", False),
-    ("WineBottle", "DiningTable", False), ("Apple", "Microwave", False), ("Tomato", "CounterTop", True),
-    ("Lettuce", "DiningTable", True), ("Potato", "SinkBasin", False), ("Mug", "DiningTable", False),
-    ("Egg", "GarbageCan", False), ("Apple", "CounterTop", False),
+    ("Apple", "DiningTable", True),
+    ("Lettuce", "CounterTop", False),
+    ("Tomato", "DiningTable", False),
+    ("Potato", "CounterTop", True),
+    ("Mug", "CoffeeMachine", False),
+    ("Bread", "DiningTable", True),
+    ("Bowl", "CounterTop", False),
+    ("Cup", "DiningTable", False),
+    ("Egg", "CounterTop", False),
+    ("Pan", "StoveBurner", False),
+    ("Pot", "DiningTable", False),
+    ("Plate", "CounterTop", False),
+    ("WineBottle", "DiningTable", False),
+    ("Apple", "Microwave", False),
+    ("Tomato", "CounterTop", True),
+    ("Lettuce", "DiningTable", True),
+    ("Potato", "SinkBasin", False),
+    ("Mug", "DiningTable", False),
+    ("Egg", "GarbageCan", False),
+    ("Apple", "CounterTop", False),
 ]
 _PICK_TWO = [
-    ("Apple", "DiningTable"), ("Potato", "CounterTop"), ("Mug", "DiningTable"), ("Fork", "Drawer"),
-    ("Spoon", "DiningTable"), ("SaltShaker", "CounterTop"), ("Apple", "Fridge"), ("Potato", "SinkBasin"),
-    ("Mug", "CounterTop"), ("Fork", "CounterTop"), ("Spoon", "SinkBasin"), ("SaltShaker", "DiningTable"),
-    ("Apple", "CounterTop"), ("Potato", "DiningTable"), ("Mug", "SinkBasin"), ("Fork", "DiningTable"),
-    ("Spoon", "CounterTop"), ("SaltShaker", "Cabinet"), ("Apple", "GarbageCan"), ("Potato", "Fridge"),
+    ("Apple", "DiningTable"),
+    ("Potato", "CounterTop"),
+    ("Mug", "DiningTable"),
+    ("Fork", "Drawer"),
+    ("Spoon", "DiningTable"),
+    ("SaltShaker", "CounterTop"),
+    ("Apple", "Fridge"),
+    ("Potato", "SinkBasin"),
+    ("Mug", "CounterTop"),
+    ("Fork", "CounterTop"),
+    ("Spoon", "SinkBasin"),
+    ("SaltShaker", "DiningTable"),
+    ("Apple", "CounterTop"),
+    ("Potato", "DiningTable"),
+    ("Mug", "SinkBasin"),
+    ("Fork", "DiningTable"),
+    ("Spoon", "CounterTop"),
+    ("SaltShaker", "Cabinet"),
+    ("Apple", "GarbageCan"),
+    ("Potato", "Fridge"),
 ]
 _STACK = [
-    ("Apple", "Bowl", "DiningTable", False), ("Fork", "Mug", "CounterTop", False),
-    ("Spoon", "Cup", "DiningTable", False), ("Potato", "Pot", "StoveBurner", False),
-    ("Egg", "Pan", "StoveBurner", False), ("Tomato", "Plate", "DiningTable", False),
-    ("Apple", "Plate", "CounterTop", True), ("Knife", "Plate", "DiningTable", False),
-    ("Spoon", "Bowl", "CounterTop", False), ("Egg", "Bowl", "DiningTable", False),
-    ("Potato", "Pan", "DiningTable", True), ("Fork", "Plate", "DiningTable", False),
-    ("Tomato", "Bowl", "CounterTop", True), ("ButterKnife", "Mug", "DiningTable", False),
-    ("Apple", "Pot", "CounterTop", False), ("Lettuce", "Plate", "CounterTop", True),
-    ("Spoon", "Mug", "CounterTop", False), ("Egg", "Plate", "CounterTop", False),
-    ("Potato", "Bowl", "Fridge", False), ("Fork", "Cup", "CounterTop", False),
+    ("Apple", "Bowl", "DiningTable", False),
+    ("Fork", "Mug", "CounterTop", False),
+    ("Spoon", "Cup", "DiningTable", False),
+    ("Potato", "Pot", "StoveBurner", False),
+    ("Egg", "Pan", "StoveBurner", False),
+    ("Tomato", "Plate", "DiningTable", False),
+    ("Apple", "Plate", "CounterTop", True),
+    ("Knife", "Plate", "DiningTable", False),
+    ("Spoon", "Bowl", "CounterTop", False),
+    ("Egg", "Bowl", "DiningTable", False),
+    ("Potato", "Pan", "DiningTable", True),
+    ("Fork", "Plate", "DiningTable", False),
+    ("Tomato", "Bowl", "CounterTop", True),
+    ("ButterKnife", "Mug", "DiningTable", False),
+    ("Apple", "Pot", "CounterTop", False),
+    ("Lettuce", "Plate", "CounterTop", True),
+    ("Spoon", "Mug", "CounterTop", False),
+    ("Egg", "Plate", "CounterTop", False),
+    ("Potato", "Bowl", "Fridge", False),
+    ("Fork", "Cup", "CounterTop", False),
 ]
 
 _PHRASES: dict[str, list[str]] = {
@@ -160,8 +253,13 @@ _PHRASES: dict[str, list[str]] = {
 }
 
 _TYPE_PREFIX = {
-    "Pick": "pick", "Examine": "examine", "Clean": "clean", "Heat": "heat",
-    "Cool": "cool", "Pick Two": "picktwo", "Stack": "stack",
+    "Pick": "pick",
+    "Examine": "examine",
+    "Clean": "clean",
+    "Heat": "heat",
+    "Cool": "cool",
+    "Pick Two": "picktwo",
+    "Stack": "stack",
 }
 
 
@@ -199,11 +297,21 @@ def kitchen_suite(scene: str = "kitchen-v1") -> list[Task]:
         for i, (obj, dest, sliced) in enumerate(rows):
             o = _obj_words(obj, sliced)
             text = _PHRASES[kind][i % 5].format(a=_article(o), o=o, r=natural(dest))
-            add(kind, i, text, Goal(task_type=kind, object_target=obj, parent_target=dest, object_sliced=sliced))
+            add(
+                kind,
+                i,
+                text,
+                Goal(task_type=kind, object_target=obj, parent_target=dest, object_sliced=sliced),
+            )
     for i, (obj, sliced) in enumerate(_EXAMINE):
         o = _obj_words(obj, sliced)
         text = _PHRASES["Examine"][i % 5].format(a=_article(o), o=o)
-        add("Examine", i, text, Goal(task_type="Examine", object_target=obj, toggle_target="DeskLamp"))
+        add(
+            "Examine",
+            i,
+            text,
+            Goal(task_type="Examine", object_target=obj, toggle_target="DeskLamp"),
+        )
     for i, (obj, dest) in enumerate(_PICK_TWO):
         text = _PHRASES["Pick Two"][i % 5].format(os=_plural(natural(obj)), r=natural(dest))
         add("Pick Two", i, text, Goal(task_type="Pick Two", object_target=obj, parent_target=dest))
@@ -214,7 +322,13 @@ def kitchen_suite(scene: str = "kitchen-v1") -> list[Task]:
             "Stack",
             i,
             text,
-            Goal(task_type="Stack", object_target=obj, mrecep_target=m, parent_target=dest, object_sliced=sliced),
+            Goal(
+                task_type="Stack",
+                object_target=obj,
+                mrecep_target=m,
+                parent_target=dest,
+                object_sliced=sliced,
+            ),
         )
     return tasks
 
@@ -236,4 +350,6 @@ def find_task(task_id: str, scene: str = "kitchen-v1") -> Task:
     for t in tasks:
         if t.id == tid:
             return t
-    raise ConfigError(f"unknown task {task_id!r} (e.g. {', '.join(t.id for t in tasks[:: len(tasks) // 7][:7])})")
+    raise ConfigError(
+        f"unknown task {task_id!r} (e.g. {', '.join(t.id for t in tasks[:: len(tasks) // 7][:7])})"
+    )

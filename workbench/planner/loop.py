@@ -78,11 +78,15 @@ class PlannerEnv(Protocol):
 
     def vocabulary(self) -> Vocabulary: ...
 
-    def execute(self, subgoal: Subgoal, index: int, attempt: int, plan_version: int) -> StepView: ...
+    def execute(
+        self, subgoal: Subgoal, index: int, attempt: int, plan_version: int
+    ) -> StepView: ...
 
 
 def encode_jpeg(rgb: Any, quality: int = 85) -> bytes:
-    ok, buf = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    ok, buf = cv2.imencode(
+        ".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality]
+    )
     if not ok:  # pragma: no cover - opencv always encodes a uint8 image
         raise ValueError("frame could not be encoded")
     return buf.tobytes()
@@ -221,13 +225,22 @@ class SocraticLoop:
             st.qa = parse_qa(qa_text)
             self.emit(QAEvent(source="std", pairs=st.qa, raw=qa_text))
             if self.variant.decompose_template == "std" and not st.qa:
-                self.emit(Notice(level="warning", message="no question-answer pairs could be read from the decomposer's reply"))
+                self.emit(
+                    Notice(
+                        level="warning",
+                        message="no question-answer pairs could be read from the decomposer's reply",
+                    )
+                )
         variables["qa"] = qa_text.strip() or "(none)"
         reply = self._call("tp", self.variant.plan_template, variables)
         parsed = parse_plan(reply, self.vocab.actions, self.grounder)
         plan = Plan(version=1, subgoals=parsed.subgoals, reason="initial plan")
         st.plan = plan
-        self.emit(PlanEvent(plan=plan, changes=[f"+ {sg}" for sg in plan.subgoals], warnings=parsed.warnings))
+        self.emit(
+            PlanEvent(
+                plan=plan, changes=[f"+ {sg}" for sg in plan.subgoals], warnings=parsed.warnings
+            )
+        )
         return plan
 
     # -- execution -------------------------------------------------------------------------
@@ -316,16 +329,26 @@ class SocraticLoop:
             self._finish(False, f"re-plan limit reached ({self.limits.max_replans})")
             return
         f_text = self._call(
-            "feedback", "feedback", {**common, "validity": v_text.strip(), "actions": ", ".join(self.vocab.actions)}, view
+            "feedback",
+            "feedback",
+            {**common, "validity": v_text.strip(), "actions": ", ".join(self.vocab.actions)},
+            view,
         )
         pairs = parse_qa(f_text)
-        self.emit(Feedback(index=st.index, subgoal=sg, pairs=pairs, raw=f_text, frame_path=view.frame_path))
+        self.emit(
+            Feedback(
+                index=st.index, subgoal=sg, pairs=pairs, raw=f_text, frame_path=view.frame_path
+            )
+        )
         remaining_old = st.plan.subgoals[st.index :]
         variables = {
             **self._base_vars(),
             "instruction": st.instruction,
             "plan": st.plan.render(),
-            "completed": "\n".join(f"{i}. {s}" for i, s in enumerate(st.plan.subgoals[: st.index], 1)) or "(none)",
+            "completed": "\n".join(
+                f"{i}. {s}" for i, s in enumerate(st.plan.subgoals[: st.index], 1)
+            )
+            or "(none)",
             "failed_index": str(st.index + 1),
             "subgoal": str(sg),
             "validity": v_text.strip(),
@@ -348,10 +371,21 @@ class SocraticLoop:
             reason=f"re-plan after step {st.index + 1} ({sg}) failed",
         )
         changes = describe_changes(remaining_old, parsed.subgoals, offset=st.index)
-        self.emit(Revision(index=st.index, from_version=st.plan.version, to_version=new_plan.version, changes=changes))
+        self.emit(
+            Revision(
+                index=st.index,
+                from_version=st.plan.version,
+                to_version=new_plan.version,
+                changes=changes,
+            )
+        )
         st.plan = new_plan
         st.attempt = 1
-        self.emit(PlanEvent(plan=new_plan, changes=changes, start_index=st.index, warnings=parsed.warnings))
+        self.emit(
+            PlanEvent(
+                plan=new_plan, changes=changes, start_index=st.index, warnings=parsed.warnings
+            )
+        )
         if st.index >= len(new_plan.subgoals):
             self._finish(True, "plan completed")
 

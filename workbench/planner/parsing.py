@@ -53,7 +53,20 @@ ACTION_SYNONYMS: dict[str, str] = {
     "slide": "Push",
 }
 
-NAVIGATION_WORDS = {"navigate", "goto", "gotolocation", "go", "walk", "move", "moveahead", "find", "look", "lookat", "rotate", "turn"}
+NAVIGATION_WORDS = {
+    "navigate",
+    "goto",
+    "gotolocation",
+    "go",
+    "walk",
+    "move",
+    "moveahead",
+    "find",
+    "look",
+    "lookat",
+    "rotate",
+    "turn",
+}
 
 _LIST_MARK = re.compile(
     r"^\s*(?:[-*•]\s*)?(?:\(?(?:step|subgoal)?\s*\d+\s*[.):\]-]+\s*|\(?[a-z]\)\s+|[-*•]\s+)",
@@ -129,7 +142,9 @@ def _parse_line(
             act, rest = _split_head(body, actions)
             head = body.split()[0] if body.split() else ""
             if act is None:
-                looked = bool(_LIST_MARK.match(line)) and head.lower().strip(":") in NAVIGATION_WORDS
+                looked = (
+                    bool(_LIST_MARK.match(line)) and head.lower().strip(":") in NAVIGATION_WORDS
+                )
                 if looked:
                     return None, f"skipped navigation step: {line.strip()}", True
                 return None, None, False
@@ -273,7 +288,13 @@ def parse_verdict(text: str) -> Verdict:
     feasible = _yes_no(clean, r"action\s+feasible")
     m = re.search(r"verdict\s*[:=-]\s*\**\s*(in)?valid", clean, re.I)
     reason_m = re.search(r"reason\s*[:=-]\s*(.+)", clean, re.I)
-    reason = reason_m.group(1).strip() if reason_m else clean.strip().splitlines()[0] if clean.strip() else ""
+    reason = (
+        reason_m.group(1).strip()
+        if reason_m
+        else clean.strip().splitlines()[0]
+        if clean.strip()
+        else ""
+    )
     if m:
         return Verdict(m.group(1) is None, visible, feasible, reason, True)
     if visible is not None and feasible is not None:

@@ -13,8 +13,8 @@ from workbench.core.events import (
     SCHEMA_VERSION,
     EpisodeFinished,
     Event,
-    Feedback,
     FailureInjected,
+    Feedback,
     GoalSet,
     InstructionGiven,
     LLMFailed,
@@ -71,7 +71,9 @@ def summarize(events: list[Event]) -> dict[str, Any]:
     out: dict[str, Any] = {
         "llm_calls": len(calls),
         "tokens": sum(e.prompt_tokens + e.completion_tokens for e in calls),
-        "cost_usd": round(sum(e.cost_usd or 0.0 for e in calls), 6) if any(e.cost_usd for e in calls) else None,
+        "cost_usd": round(sum(e.cost_usd or 0.0 for e in calls), 6)
+        if any(e.cost_usd for e in calls)
+        else None,
         "plan_versions": len(plans),
         "steps": sum(1 for e in events if isinstance(e, SubgoalFinished)),
     }
@@ -103,7 +105,11 @@ def load_export(path: Path) -> SessionExport:
     """Load a ``session.json`` (or a session directory, from its events)."""
     path = Path(path)
     if path.is_dir():
-        return load_export(path / "session.json") if (path / "session.json").is_file() else build_export(path)
+        return (
+            load_export(path / "session.json")
+            if (path / "session.json").is_file()
+            else build_export(path)
+        )
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, json.JSONDecodeError) as e:
@@ -114,7 +120,9 @@ def load_export(path: Path) -> SessionExport:
         return SessionExport.model_validate(data)
     except ValidationError as e:
         err = e.errors()[0]
-        raise ConfigError(f"{path}: invalid session ({'.'.join(map(str, err['loc']))}: {err['msg']})") from None
+        raise ConfigError(
+            f"{path}: invalid session ({'.'.join(map(str, err['loc']))}: {err['msg']})"
+        ) from None
 
 
 def write_exports(session_dir: Path) -> tuple[Path, Path]:
@@ -130,9 +138,7 @@ def write_exports(session_dir: Path) -> tuple[Path, Path]:
 
 def _md(text: str) -> str:
     """Escape text from a model for Markdown/HTML display."""
-    return (
-        text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("|", "\\|")
-    )
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;").replace("|", "\\|")
 
 
 def render_transcript(export: SessionExport) -> str:
@@ -146,8 +152,16 @@ def render_transcript(export: SessionExport) -> str:
     meta = [
         ("Scene", cfg.get("scene")),
         ("Seed", cfg.get("seed")),
-        ("Backend", cfg.get("model", {}).get("provider") if isinstance(cfg.get("model"), dict) else cfg.get("backend")),
-        ("Model", cfg.get("model", {}).get("model") if isinstance(cfg.get("model"), dict) else None),
+        (
+            "Backend",
+            cfg.get("model", {}).get("provider")
+            if isinstance(cfg.get("model"), dict)
+            else cfg.get("backend"),
+        ),
+        (
+            "Model",
+            cfg.get("model", {}).get("model") if isinstance(cfg.get("model"), dict) else None,
+        ),
         ("Variant", cfg.get("variant")),
         ("Task", cfg.get("task_id")),
         ("Injected failures", ", ".join(cfg.get("inject", [])) or None),
@@ -179,7 +193,11 @@ def render_transcript(export: SessionExport) -> str:
             else:
                 lines += ["```text", e.raw.strip(), "```", ""]
         elif isinstance(e, PlanEvent):
-            title = "Initial plan" if e.plan.version == 1 else f"Revised plan (version {e.plan.version})"
+            title = (
+                "Initial plan"
+                if e.plan.version == 1
+                else f"Revised plan (version {e.plan.version})"
+            )
             lines += [f"## {title}", ""]
             if e.plan.version > 1:
                 lines += [f"_{_md(e.plan.reason)}; resumes at step {e.start_index + 1}._", ""]
@@ -203,11 +221,18 @@ def render_transcript(export: SessionExport) -> str:
             if e.instance:
                 line += f" → {e.instance}"
             if not e.success:
-                line += f" — failed (simulator, hidden from the planner: {e.reason}; {_md(e.message)})"
+                line += (
+                    f" — failed (simulator, hidden from the planner: {e.reason}; {_md(e.message)})"
+                )
             lines.append(line)
             if e.observation and e.observation.frame_path:
-                seen = ", ".join(sorted({d.type for d in e.observation.detections})) or "nothing recognisable"
-                lines.append(f"  <br>![step {e.index + 1}]({e.observation.frame_path}) sees: {seen}")
+                seen = (
+                    ", ".join(sorted({d.type for d in e.observation.detections}))
+                    or "nothing recognisable"
+                )
+                lines.append(
+                    f"  <br>![step {e.index + 1}]({e.observation.frame_path}) sees: {seen}"
+                )
         elif isinstance(e, ValidityVerdict):
             lines += [
                 "",
@@ -220,7 +245,10 @@ def render_transcript(export: SessionExport) -> str:
                 "",
             ]
         elif isinstance(e, Redo):
-            lines += [f"**Decision:** redo `{e.subgoal}` (attempt {e.attempt}) — treated as a controller hiccup", ""]
+            lines += [
+                f"**Decision:** redo `{e.subgoal}` (attempt {e.attempt}) — treated as a controller hiccup",
+                "",
+            ]
         elif isinstance(e, Feedback):
             lines += ["**Feedback:**", ""]
             if e.pairs:
@@ -244,17 +272,30 @@ def render_transcript(export: SessionExport) -> str:
             if e.final_state:
                 lines += ["| object | type | parent | state |", "|---|---|---|---|"]
                 for o in e.final_state:
-                    flags = [k for k in ("open", "on", "sliced", "hot", "cold", "clean", "held") if getattr(o, k)]
-                    lines.append(f"| {o.id} | {o.type} | {o.parent or '—'} | {', '.join(flags) or '—'} |")
+                    flags = [
+                        k
+                        for k in ("open", "on", "sliced", "hot", "cold", "clean", "held")
+                        if getattr(o, k)
+                    ]
+                    lines.append(
+                        f"| {o.id} | {o.type} | {o.parent or '—'} | {', '.join(flags) or '—'} |"
+                    )
                 lines.append("")
     calls = [e for e in ev if isinstance(e, LLMResponse)]
     if calls:
-        lines += ["## LLM calls", "", "| # | purpose | model | tokens | latency |", "|---|---|---|---|---|"]
+        lines += [
+            "## LLM calls",
+            "",
+            "| # | purpose | model | tokens | latency |",
+            "|---|---|---|---|---|",
+        ]
         for c in calls:
             tok = c.prompt_tokens + c.completion_tokens
             est = " (est.)" if c.tokens_estimated else ""
             cached = " cached" if c.cached else ""
-            lines.append(f"| {c.call_id} | {c.purpose} | {c.model} | {tok}{est} | {c.latency_s * 1000:.0f} ms{cached} |")
+            lines.append(
+                f"| {c.call_id} | {c.purpose} | {c.model} | {tok}{est} | {c.latency_s * 1000:.0f} ms{cached} |"
+            )
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
 

@@ -3,6 +3,7 @@ and live subscribers (the browser) fed from the same stream."""
 
 from __future__ import annotations
 
+import contextlib
 import secrets
 import threading
 import time
@@ -72,10 +73,8 @@ class SessionLog:
                 self.events.append(event)
             subscribers = list(self._subscribers)
         for fn in subscribers:
-            try:
+            with contextlib.suppress(Exception):  # a broken subscriber must not stop the run
                 fn(event)
-            except Exception:  # noqa: BLE001 - a broken subscriber must not stop the run
-                pass
         return event
 
     def save_frame(self, obs: Observation, encode: Callable[[Any], bytes]) -> str:

@@ -88,7 +88,9 @@ def check_instruction(text: str) -> str:
     if not clean:
         raise ConfigError("the instruction is empty")
     if len(clean) > MAX_INSTRUCTION_CHARS:
-        raise ConfigError(f"the instruction is too long ({len(clean)} characters; at most {MAX_INSTRUCTION_CHARS})")
+        raise ConfigError(
+            f"the instruction is too long ({len(clean)} characters; at most {MAX_INSTRUCTION_CHARS})"
+        )
     if not re.search(r"[A-Za-z]{2,}", clean):
         raise ConfigError("the instruction has no words in it")
     return clean
@@ -118,9 +120,13 @@ class _PlannerEnv:
     def execute(self, subgoal: Subgoal, index: int, attempt: int, plan_version: int) -> StepView:
         r = self.runner
         r._maybe_inject()
-        r.log.emit(SubgoalStarted(index=index, subgoal=subgoal, plan_version=plan_version, attempt=attempt))
+        r.log.emit(
+            SubgoalStarted(index=index, subgoal=subgoal, plan_version=plan_version, attempt=attempt)
+        )
         t0 = time.perf_counter()
-        outcome = r.world.execute(subgoal, on_motion=r._on_motion if r.log.has_subscribers else None)
+        outcome = r.world.execute(
+            subgoal, on_motion=r._on_motion if r.log.has_subscribers else None
+        )
         if outcome.injected is not None:
             r.log.emit(FailureInjected(failure=outcome.injected))
         obs = r.world.observe()
@@ -172,14 +178,18 @@ class EpisodeRunner:
         if world is None:
             from workbench.sim import load_world
 
-            world = load_world(config.scene, width=config.width, height=config.height, seed=config.seed)
+            world = load_world(
+                config.scene, width=config.width, height=config.height, seed=config.seed
+            )
         self._check_failure_kinds(world)
         self.world = world
         self.model = model or build_model(config.model)
         self.config = config
         self.cancel = cancel or threading.Event()
         sid = new_session_id() if session_dir is None else Path(session_dir).name
-        directory = Path(session_dir) if session_dir else (sessions_root or default_sessions_root()) / sid
+        directory = (
+            Path(session_dir) if session_dir else (sessions_root or default_sessions_root()) / sid
+        )
         self.log = SessionLog(directory, sid)
         self.vocab = world.vocabulary()
         self.loop: SocraticLoop | None = None
@@ -219,7 +229,8 @@ class EpisodeRunner:
         self.log.emit(
             SessionStarted(
                 session_id=self.log.session_id,
-                config=cfg.model_dump(mode="json", exclude_none=True) | {"model": self.model.config()},
+                config=cfg.model_dump(mode="json", exclude_none=True)
+                | {"model": self.model.config()},
             )
         )
         self.log.emit(InstructionGiven(text=cfg.instruction, task_id=cfg.task_id))
@@ -278,11 +289,18 @@ class EpisodeRunner:
         st = self.loop.state if self.loop else None
         completed = bool(st and st.completed)
         reason = stop_reason or (st.stop_reason if st and st.stop_reason else "stopped")
-        report: GoalReport | None = self.world.evaluate(self.goal) if self.goal is not None else None
+        report: GoalReport | None = (
+            self.world.evaluate(self.goal) if self.goal is not None else None
+        )
         success = completed and (report.success if report is not None else True)
         final_state = self.world.object_states(touched_only=True)
         steps = [
-            {"subgoal": e.subgoal.model_dump(), "success": e.success, "attempt": e.attempt, "reason": e.reason}
+            {
+                "subgoal": e.subgoal.model_dump(),
+                "success": e.success,
+                "attempt": e.attempt,
+                "reason": e.reason,
+            }
             for e in self.log.events
             if isinstance(e, SubgoalFinished)
         ]
@@ -321,7 +339,11 @@ class EpisodeRunner:
             "tokens": st.tokens if st else 0,
             "goal": self.goal.model_dump() if self.goal else None,
             "goal_conditions": (
-                {"satisfied": report.satisfied, "total": report.total, "conditions": report.conditions}
+                {
+                    "satisfied": report.satisfied,
+                    "total": report.total,
+                    "conditions": report.conditions,
+                }
                 if report is not None
                 else None
             ),
