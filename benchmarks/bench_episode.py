@@ -1,14 +1,18 @@
-"""Simulation benchmark: scene load, reset, one frame, one navigation, a 10-subgoal episode.
+"""Episode benchmark: scene load, reset, one frame, one navigation, a scripted 10-subgoal
+episode, and one full Socratic episode (offline reasoner, STD + TP + execution + session log)
+per ALFRED task type.
 
-Run ``python benchmarks/bench_sim.py [--repeat N]``; prints median wall times and the targets
-(load < 1.5 s, reset < 50 ms, episode with one frame per step < 3 s).
+Run ``python benchmarks/bench_episode.py [--repeat N]``; prints median wall times and the targets
+(load < 1.5 s, reset < 50 ms, a 10-subgoal episode with one frame per step < 3 s).
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import tempfile
 import time
+from pathlib import Path
 
 from workbench.core.types import Subgoal
 from workbench.sim import load_world
@@ -89,7 +93,35 @@ def main() -> None:
         tgt = f"(target < {target * 1000:.0f} ms)" if target else ""
         print(f"{name:<42} {t * 1000:8.1f} ms {tgt}")
     print(f"motion frames per episode: {len(frames) / r:.0f}")
+    full_episodes(world, r)
     world.close()
+
+
+def full_episodes(world: KitchenWorld, repeat: int) -> None:
+    """The whole loop per task type: the suite's first task of each type, offline."""
+    from workbench.cli import stdout_to_stderr
+    from workbench.evals.suites import suite_tasks
+    from workbench.llm.registry import make_model
+    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+
+    model = make_model("offline")
+    seen: dict[str, object] = {}
+    for t in suite_tasks("kitchen-v1"):
+        seen.setdefault(t.task_type, t)
+    print("full Socratic episode per task type (offline, incl. session log and exports):")
+    for kind, task in seen.items():
+        times, steps, ok = [], 0, True
+        for _ in range(max(1, repeat // 2)):
+            with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
+                cfg = EpisodeConfig(instruction=task.instruction, goal=task.goal, seed=task.seed)
+                t0 = time.perf_counter()
+                res = EpisodeRunner(cfg, world=world, model=model, session_dir=Path(tmp) / "s").run()
+                times.append(time.perf_counter() - t0)
+            steps, ok = len(res["steps"]), ok and res["success"]
+        print(
+            f"  {kind:<9} {statistics.median(times) * 1000:8.1f} ms  "
+            f"{steps:2d} subgoals  {'succeeded' if ok else 'FAILED'}  ({task.instruction})"
+        )
 
 
 if __name__ == "__main__":
