@@ -1,7 +1,8 @@
 """The openai provider against a scripted OpenAI-wire-format server on a real loopback socket.
 
-Nothing in httpx is mocked: the server below is a real HTTP/1.1 server (chunked transfer
-encoding, keep-alive) whose answers each test scripts, byte by byte where it matters.
+Nothing in httpx is mocked: the server (``tests/openai_server.py``) is a real HTTP/1.1 server
+(chunked transfer encoding, keep-alive) whose answers each test scripts, byte by byte where it
+matters.
 """
 
 from __future__ import annotations
@@ -9,19 +10,27 @@ from __future__ import annotations
 import contextlib
 import json
 import logging
-import select
 import socket
 import threading
 import time
 import traceback
-from collections import deque
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from typing import Any
 
 import pytest
+from openai_server import (
+    Behaviour,
+    Handler,
+    WireServer,
+    completion_json,
+    event,
+    hang,
+    reply_json,
+    serve,
+    stream_bytes,
+    stream_text,
+)
 
 from workbench.core.errors import CancelledError, ConfigError, LLMConfigError, LLMError
 from workbench.core.types import Detection
@@ -36,237 +45,10 @@ FAKE_KEY = "sk-wbtest-DISTINCTIVE-7f3a9c2e51d84b06"
 # --------------------------------------------------------------------------- the server
 
 
-@dataclass
-class Seen:
-    """One request as the server received it."""
-
-    path: str
-    headers: dict[str, str]
-    body: dict[str, Any]
-    client_port: int
-    raw: bytes
-
-
-Behaviour = Callable[["_Handler", dict[str, Any]], None]
-
-
-@dataclass
-class WireServer:
-    """A scripted OpenAI-compatible server; behaviours are consumed one per request."""
-
-    httpd: ThreadingHTTPServer
-    script: deque[Behaviour] = field(default_factory=deque)
-    seen: list[Seen] = field(default_factory=list)
-    stop: threading.Event = field(default_factory=threading.Event)
-    lock: threading.Lock = field(default_factory=threading.Lock)
-    active: int = 0
-    max_active: int = 0
-    default: Behaviour | None = None
-    clients: list[OpenAIProvider] = field(default_factory=list)
-
-    @property
-    def port(self) -> int:
-        return self.httpd.server_address[1]
-
-    @property
-    def url(self) -> str:
-        return f"http://127.0.0.1:{self.port}/v1"
-
-    @property
-    def host(self) -> str:
-        return f"127.0.0.1:{self.port}"
-
-    def then(self, *behaviours: Behaviour) -> WireServer:
-        self.script.extend(behaviours)
-        return self
-
-    def next_behaviour(self) -> Behaviour:
-        with self.lock:
-            if self.script:
-                return self.script.popleft()
-        if self.default is not None:
-            return self.default
-        return reply_json(500, {"error": {"message": "test server: nothing scripted"}})
-
-
-class _Handler(BaseHTTPRequestHandler):
-    protocol_version = "HTTP/1.1"
-    server: ThreadingHTTPServer
-
-    def setup(self) -> None:
-        super().setup()
-        self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-
-    def log_message(self, format: str, *args: Any) -> None:
-        pass
-
-    @property
-    def wire(self) -> WireServer:
-        return self.server.wire  # type: ignore[attr-defined]
-
-    def do_POST(self) -> None:
-        raw = self.rfile.read(int(self.headers.get("Content-Length", "0")))
-        wire = self.wire
-        body = json.loads(raw) if raw else {}
-        with wire.lock:
-            wire.seen.append(
-                Seen(self.path, dict(self.headers.items()), body, self.client_address[1], raw)
-            )
-            wire.active += 1
-            wire.max_active = max(wire.max_active, wire.active)
-        try:
-            if self.path != "/v1/chat/completions":
-                self._plain(404, b"Not Found")
-                return
-            wire.next_behaviour()(self, body)
-        finally:
-            with wire.lock:
-                wire.active -= 1
-
-    # --- writing helpers for behaviours
-
-    def _plain(self, status: int, body: bytes, ctype: str = "text/plain") -> None:
-        self.send_response(status)
-        self.send_header("Content-Type", ctype)
-        self.send_header("Content-Length", str(len(body)))
-        self.end_headers()
-        self.wfile.write(body)
-
-    def start_chunked(self, ctype: str = "text/event-stream") -> None:
-        self.send_response(200)
-        self.send_header("Content-Type", ctype)
-        self.send_header("Transfer-Encoding", "chunked")
-        self.send_header("Cache-Control", "no-cache")
-        self.end_headers()
-        self.wfile.flush()
-
-    def chunk(self, data: bytes) -> None:
-        if data:
-            self.wfile.write(b"%x\r\n%s\r\n" % (len(data), data))
-            self.wfile.flush()
-
-    def end_chunked(self) -> None:
-        self.wfile.write(b"0\r\n\r\n")
-        self.wfile.flush()
-
-    def abort(self) -> None:
-        """Drop the connection on the floor, without finishing the response."""
-        self.close_connection = True
-        self.connection.shutdown(socket.SHUT_RDWR)
-
-    def wait_for_client_close(self, timeout: float) -> float | None:
-        """Block until the client closes the connection; the time it did, or None."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline and not self.wire.stop.is_set():
-            ready, _, _ = select.select([self.connection], [], [], 0.02)
-            if ready:
-                try:
-                    if not self.connection.recv(1024):
-                        self.close_connection = True
-                        return time.monotonic()
-                except OSError:
-                    self.close_connection = True
-                    return time.monotonic()
-        return None
-
-
 @pytest.fixture
 def server() -> Iterator[WireServer]:
-    httpd = ThreadingHTTPServer(("127.0.0.1", 0), _Handler)
-    httpd.daemon_threads = True
-    wire = WireServer(httpd)
-    httpd.wire = wire  # type: ignore[attr-defined]
-    thread = threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": 0.01})
-    thread.daemon = True
-    thread.start()
-    yield wire
-    for client in wire.clients:
-        client.close()
-    wire.stop.set()
-    httpd.shutdown()
-    httpd.server_close()
-
-
-# --------------------------------------------------------------------------- behaviours
-
-
-def event(delta: str | None = None, finish: str | None = None, usage: dict | None = None) -> bytes:
-    obj: dict[str, Any] = {"id": "c1", "object": "chat.completion.chunk", "model": "m"}
-    obj["choices"] = (
-        []
-        if delta is None and finish is None
-        else [
-            {
-                "index": 0,
-                "delta": {} if delta is None else {"content": delta},
-                "finish_reason": finish,
-            }
-        ]
-    )
-    if usage is not None:
-        obj["usage"] = usage
-    return b"data: " + json.dumps(obj, ensure_ascii=False).encode() + b"\n\n"
-
-
-def sse_body(texts: list[str], usage: dict | None = None, done: bool = True) -> bytes:
-    body = b'data: {"choices":[{"index":0,"delta":{"role":"assistant"}}]}\n\n'
-    body += b"".join(event(t) for t in texts)
-    body += event(finish="stop")
-    if usage is not None:
-        body += event(usage=usage)
-    if done:
-        body += b"data: [DONE]\n\n"
-    return body
-
-
-def stream_bytes(body: bytes, cut: int | None = None, delay: float = 0.0) -> Behaviour:
-    """Send ``body`` chunked, in pieces of ``cut`` bytes (at arbitrary byte boundaries)."""
-
-    def behave(h: _Handler, _body: dict) -> None:
-        h.start_chunked()
-        pieces = [body] if cut is None else [body[i : i + cut] for i in range(0, len(body), cut)]
-        for piece in pieces:
-            h.chunk(piece)
-            if delay:
-                time.sleep(delay)
-        h.end_chunked()
-
-    return behave
-
-
-def stream_text(texts: list[str], usage: dict | None = None, **kw: Any) -> Behaviour:
-    return stream_bytes(sse_body(texts, usage), **kw)
-
-
-def reply_json(status: int, obj: Any, headers: dict[str, str] | None = None) -> Behaviour:
-    def behave(h: _Handler, _body: dict) -> None:
-        data = json.dumps(obj).encode()
-        h.send_response(status)
-        h.send_header("Content-Type", "application/json")
-        h.send_header("Content-Length", str(len(data)))
-        for k, v in (headers or {}).items():
-            h.send_header(k, v)
-        h.end_headers()
-        h.wfile.write(data)
-
-    return behave
-
-
-def completion_json(text: str, usage: dict | None = None) -> dict[str, Any]:
-    obj: dict[str, Any] = {
-        "id": "c1",
-        "object": "chat.completion",
-        "choices": [
-            {"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}
-        ],
-    }
-    if usage is not None:
-        obj["usage"] = usage
-    return obj
-
-
-def hang(h: _Handler, _body: dict) -> None:
-    h.wire.stop.wait(10)
+    with serve() as wire:
+        yield wire
 
 
 # --------------------------------------------------------------------------- helpers
@@ -325,7 +107,7 @@ def test_chunks_are_forwarded_as_they_arrive(server: WireServer) -> None:
     got_first = threading.Event()
     handed_over: list[bool] = []
 
-    def behave(h: _Handler, _body: dict) -> None:
+    def behave(h: Handler, _body: dict) -> None:
         h.start_chunked()
         h.chunk(event("first "))
         handed_over.append(got_first.wait(3))
@@ -572,7 +354,7 @@ def test_read_timeout_is_not_retried(server: WireServer) -> None:
 
 
 def test_silence_mid_stream_is_an_interruption(server: WireServer) -> None:
-    def behave(h: _Handler, _body: dict) -> None:
+    def behave(h: Handler, _body: dict) -> None:
         h.start_chunked()
         h.chunk(event("partial"))
         h.wire.stop.wait(10)
@@ -583,7 +365,7 @@ def test_silence_mid_stream_is_an_interruption(server: WireServer) -> None:
 
 
 def test_connection_closed_mid_stream(server: WireServer) -> None:
-    def behave(h: _Handler, _body: dict) -> None:
+    def behave(h: Handler, _body: dict) -> None:
         h.start_chunked()
         h.chunk(event("half an ans"))
         time.sleep(0.05)
@@ -599,7 +381,7 @@ def test_connection_closed_mid_stream(server: WireServer) -> None:
 
 
 def test_connection_closed_before_any_chunk_is_retried(server: WireServer) -> None:
-    def behave(h: _Handler, _body: dict) -> None:
+    def behave(h: Handler, _body: dict) -> None:
         h.start_chunked()
         h.chunk(b'data: {"choices":[{"index":0,"delta":{"role":"assistant"}}]}\n\n')
         h.abort()
@@ -658,7 +440,7 @@ def test_unreachable_port() -> None:
 def test_cancel_between_chunks_closes_the_connection(server: WireServer) -> None:
     closed: list[float | None] = []
 
-    def behave(h: _Handler, _body: dict) -> None:
+    def behave(h: Handler, _body: dict) -> None:
         h.start_chunked()
         h.chunk(event("one "))
         time.sleep(0.05)
@@ -687,7 +469,7 @@ def test_cancel_while_the_server_is_silent(server: WireServer) -> None:
     """A blocked read is interrupted: cancellation does not wait for the next byte."""
     closed: list[float | None] = []
 
-    def behave(h: _Handler, _body: dict) -> None:
+    def behave(h: Handler, _body: dict) -> None:
         h.start_chunked()
         h.chunk(event("thinking..."))
         closed.append(h.wait_for_client_close(5))
@@ -725,7 +507,7 @@ def test_cancel_before_the_call_sends_nothing(server: WireServer) -> None:
 
 
 def test_concurrency_bound(server: WireServer) -> None:
-    def slow(h: _Handler, body: dict) -> None:
+    def slow(h: Handler, body: dict) -> None:
         time.sleep(0.15)
         stream_text(["ok"])(h, body)
 
@@ -752,7 +534,7 @@ def test_the_key_never_leaks(
     caplog.set_level(logging.DEBUG)
 
     def echo(status: int) -> Behaviour:
-        def behave(h: _Handler, body: dict) -> None:
+        def behave(h: Handler, body: dict) -> None:
             auth = h.headers["Authorization"]
             reply_json(status, {"error": {"message": f"bad key {auth} / {auth[7:]}"}})(h, body)
 
@@ -852,7 +634,32 @@ def test_price_table_lookup() -> None:
 EXAMPLE_OPTIONS: dict[str, dict[str, Any]] = {
     "offline": {},
     "openai": {"base_url": "http://127.0.0.1:1/v1", "model": "m"},
+    "replay": {"session": "<a recorded session, written by the test>"},
 }
+
+
+def _tiny_session(directory: Any) -> str:
+    """A session.json with one recorded call (enough for the replay provider to load)."""
+    from workbench.core.events import LLMRequest, LLMResponse, SessionStarted
+
+    events = [
+        SessionStarted(seq=1, session_id="tiny", config={"model": {"provider": "offline"}}),
+        LLMRequest(
+            seq=2, call_id=1, purpose="std", template="std", template_hash="h", model="m", inputs={}
+        ),
+        LLMResponse(seq=3, call_id=1, purpose="std", text="Q1: ?\nA1: !", model="offline/m"),
+    ]
+    path = directory / "session.json"
+    path.write_text(
+        json.dumps(
+            {
+                "schema_version": 1,
+                "session_id": "tiny",
+                "events": [e.model_dump(mode="json") for e in events],
+            }
+        )
+    )
+    return str(path)
 
 
 def test_every_registered_provider_has_an_example() -> None:
@@ -860,14 +667,17 @@ def test_every_registered_provider_has_an_example() -> None:
 
 
 @pytest.mark.parametrize("backend", PROVIDERS.keys())
-def test_make_model_round_trips_config(backend: str) -> None:
+def test_make_model_round_trips_config(backend: str, tmp_path: Any) -> None:
     if backend == "offline":
         pytest.importorskip("workbench.llm.offline", reason="offline reasoner not written yet")
         try:
             from workbench.llm.offline import OfflineReasoner  # noqa: F401
         except ImportError:
             pytest.skip("offline reasoner not written yet")
-    model = make_model(backend, **EXAMPLE_OPTIONS[backend])
+    options = dict(EXAMPLE_OPTIONS[backend])
+    if backend == "replay":
+        options["session"] = _tiny_session(tmp_path)
+    model = make_model(backend, **options)
     assert model.provider == backend
     rebuilt = model_from_config(model.config())
     assert rebuilt.config() == model.config()
@@ -879,7 +689,9 @@ def test_make_model_addresses_and_errors(tmp_path: Any) -> None:
     cached = make_model("openai", cache_dir=tmp_path, base_url="http://127.0.0.1:1/v1", model="m")
     assert isinstance(cached, CachedModel)
     assert model_from_config(cached.config()).config() == cached.config()
-    with pytest.raises(ConfigError, match=r"unknown LLM provider 'gpt' \(known: offline, openai\)"):
+    with pytest.raises(
+        ConfigError, match=r"unknown LLM provider 'gpt' \(known: offline, openai, replay\)"
+    ):
         make_model("gpt")
     with pytest.raises(ConfigError) as info:
         make_model("openai")

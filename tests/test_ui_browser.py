@@ -199,6 +199,7 @@ def test_edited_prompt_is_recorded_by_the_next_plan(server: WorkbenchApp, page) 
     editor.fill(editor.input_value().rstrip("\n") + "\nKeep the plan short.\n")
     button(page, "Save").click()
     page.get_by_text("tp saved", exact=False).first.wait_for(timeout=10_000)
+    shot(page, "04-prompts")
     new_hash = PromptLibrary(server.live.config.prompts_dir).get("tp").hash
     page.get_by_role("tab", name="Run", exact=True).click()
     text_input(page, "Instruction").fill(INSTRUCTION)
@@ -225,6 +226,11 @@ def test_export_downloads_a_session_that_loads_back(
         (tmp_path / "session.json").write_bytes(z.read("session.json"))
     export = load_export(tmp_path / "session.json")
     assert export.session_id == server.live.session_dir.name
+    button(page, "Refresh").click()
+    button(page, "Open").click()
+    page.get_by_text("(read-only)", exact=False).first.wait_for(timeout=10_000)
+    shot(page, "05-session-viewer")
+    button(page, "Close viewer").click()
     page.get_by_role("tab", name="Run", exact=True).click()
 
 

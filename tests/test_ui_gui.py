@@ -270,3 +270,14 @@ def test_serve_prints_the_url_and_stops_cleanly_on_ctrl_c(tmp_path: Path) -> Non
     finally:
         if proc.poll() is None:
             proc.kill()
+
+
+def test_packaged_defaults_match_the_shipped_prompts() -> None:
+    """``Reset to default`` restores what ships in ``prompts/``: the packaged copy must agree.
+
+    If this fails after a deliberate prompt change, copy ``prompts/*.md`` to
+    ``workbench/ui/default_prompts/``; after an edit in the browser, press ``Reset to default``.
+    """
+    shipped = PromptLibrary(default_prompts_dir())
+    for name in shipped.names():
+        assert default_template_text(name) == shipped.get(name).source, f"{name}.md differs"

@@ -44,19 +44,37 @@ def _say(text: str) -> None:
 
 def add_model_args(p: argparse.ArgumentParser) -> None:
     """The backend options shared by run, serve and eval."""
-    p.add_argument("--backend", default="offline", help="offline (default), openai, or replay")
+    p.add_argument(
+        "--backend", default="offline", help="offline (default), openai, or replay (see --session)"
+    )
     p.add_argument("--base-url", help="OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1")
     p.add_argument("--model", help="model name at the endpoint")
     p.add_argument("--vision-model", help="model for the validity and feedback calls")
     p.add_argument("--temperature", type=float)
     p.add_argument("--max-tokens", type=int)
     p.add_argument("--no-stream", action="store_true", help="ask the endpoint for whole answers")
-    p.add_argument("--session", help="for --backend replay: the recorded session to answer from")
+    p.add_argument(
+        "--session",
+        metavar="PATH",
+        help="for --backend replay: the recorded session (directory or session.json) to answer from",
+    )
 
 
-def model_config_from_args(args: argparse.Namespace, chunk_delay_s: float = 0.0) -> Any:
+def model_config_from_args(
+    args: argparse.Namespace, chunk_delay_s: float = 0.0, cache: bool = False
+) -> Any:
+    """The :class:`ModelConfig` the backend options describe.
+
+    Args:
+        cache: Answer repeated calls from the response cache (``$WORKBENCH_CACHE_DIR`` or
+            ``.cache/llm/``) for providers worth caching (remote models; not ``offline``).
+    """
+    from workbench.llm.cache import cached_by_default, default_cache_dir
     from workbench.session.runner import ModelConfig
 
+    if args.session and args.backend != "replay":
+        raise ConfigError(f"--session is for --backend replay, not {args.backend}")
+    cache_dir = str(default_cache_dir()) if cache and cached_by_default(args.backend) else None
     return ModelConfig(
         provider=args.backend,
         model=args.model,
@@ -67,6 +85,7 @@ def model_config_from_args(args: argparse.Namespace, chunk_delay_s: float = 0.0)
         stream=not args.no_stream,
         session=args.session,
         chunk_delay_s=chunk_delay_s,
+        cache_dir=cache_dir,
     )
 
 
@@ -117,10 +136,14 @@ class _Progress:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from workbench.evals.fewshot import ExampleRetriever, fewshot_from_args
     from workbench.evals.suites import find_task
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
     task = find_task(args.task, args.scene) if args.task else None
+    fewshot = fewshot_from_args(args)
     instruction = (
         args.instruction if args.instruction is not None else (task.instruction if task else None)
     )
@@ -137,15 +160,22 @@ def cmd_run(args: argparse.Namespace) -> int:
         inject=args.inject or [],
         max_replans=args.max_replans,
         max_retries=args.max_retries,
+        fewshot=asdict(fewshot) if fewshot else None,
     )
+    examples = ExampleRetriever.from_config(fewshot).render if fewshot else None
     with stdout_to_stderr():
-        runner = EpisodeRunner(config, session_dir=args.out)
+        runner = EpisodeRunner(config, session_dir=args.out, examples=examples)
         if not args.quiet:
             runner.log.subscribe(_Progress())
         result = runner.run()
     if args.json:
         print(json.dumps(result, indent=2))
-    else:
+    error = runner.error
+    if error is not None:
+        # The model refused or failed: the session is written; say why in one line.
+        _say(f"error: {error} (session log: {result['session_dir']})")
+        return EXIT_BAD_INPUT if isinstance(error, ConfigError) else EXIT_FAILED
+    if not args.json:
         _say(f"Session: {result['session_dir']} (transcript.md, session.json)")
     return EXIT_OK if result["success"] else EXIT_FAILED
 
@@ -223,6 +253,8 @@ Command = Callable[[argparse.Namespace], int]
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from workbench.evals.fewshot import add_fewshot_args
+
     p = argparse.ArgumentParser(
         prog="workbench",
         description="Socratic Workbench: zero-shot LLM task planning, made visible.",
@@ -234,10 +266,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--instruction", help="what the robot should do")
     run.add_argument("--task", help="a suite task id instead of an instruction (e.g. cool-01)")
     run.add_argument("--seed", type=int)
-    run.add_argument("--variant", default="socratic", help="socratic, static, no-std or cot")
+    run.add_argument(
+        "--variant", default="socratic", help="socratic, static, no-std, cot or llm-planner"
+    )
     run.add_argument(
         "--inject", action="append", metavar="KIND[@N]", help="arm a failure (repeatable)"
     )
+    add_fewshot_args(run)
     run.add_argument("--max-replans", type=int, default=8)
     run.add_argument("--max-retries", type=int, default=2)
     run.add_argument("--out", help="session directory (default: a new folder under sessions/)")

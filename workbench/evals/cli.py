@@ -54,16 +54,20 @@ def _emit(report: dict[str, Any], args: argparse.Namespace) -> None:
 def _model_dict(args: argparse.Namespace) -> dict[str, Any]:
     from workbench.cli import model_config_from_args
 
-    return model_config_from_args(args).model_dump(exclude_none=True)
+    return model_config_from_args(args, cache=not args.no_cache).model_dump(exclude_none=True)
 
 
 def cmd_plans(args: argparse.Namespace) -> int:
     from workbench.evals.alfred import load_records
+    from workbench.evals.fewshot import fewshot_from_args
     from workbench.evals.plans import PlanEvalConfig, evaluate_plans
 
     records = load_records(args.dataset, args.limit)
     cfg = PlanEvalConfig(
-        variant=args.variant, model=_model_dict(args), prompts_dir=args.prompts_dir
+        variant=args.variant,
+        model=_model_dict(args),
+        prompts_dir=args.prompts_dir,
+        fewshot=fewshot_from_args(args),
     )
     report = evaluate_plans(records, cfg, workers=args.workers, progress=_Bar("plans"))
     _emit(report, args)
@@ -82,15 +86,22 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def _common(p: argparse.ArgumentParser) -> None:
     from workbench.cli import add_model_args
+    from workbench.evals.fewshot import add_fewshot_args
 
-    p.add_argument("--variant", default="socratic")
+    p.add_argument("--variant", default="socratic", help="socratic, static, no-std, cot, llm-planner")
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     p.add_argument("--report", metavar="DIR", help="write report.json, report.md and a PNG chart")
     p.add_argument("--baseline", metavar="REPORT.json", help="exit 1 when a headline metric drops")
     p.add_argument("--tolerance", type=float, default=0.02)
     p.add_argument("--prompts-dir")
+    p.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="always ask the model (remote models are cached in .cache/llm/ by default)",
+    )
     add_model_args(p)
+    add_fewshot_args(p)
 
 
 def register(sub: Any) -> None:

@@ -3,19 +3,44 @@
 **Exact** (the paper's Subgoal ACC): the predicted subgoal sequence equals the expert's,
 triple by triple (action, object, receptacle).
 
-**Relaxed**: the same comparison after :func:`relax` removes, from prediction and expert alike,
-the steps that the instruction cannot determine because they depend on where things happen to be
-in the scene:
+**Relaxed**: the same comparison after :func:`relax` rewrites prediction and expert alike,
+removing or merging what the instruction cannot determine because it depends on where things
+happen to be in the scene, or on which of two equally fitting things the scene contains. The
+rules, applied in this order:
 
-1. *Source-container Open/Close*: an ``Open X`` and its matching ``Close X`` (the next one) when
-   nothing was put into ``X`` before or between them and ``X`` is not switched on between them —
-   the container only hid an object (or the counter it was sliced on). Opening the fridge to take
-   out what the plan cooled there is kept.
-2. *Laptop closing*: ``Close Laptop`` directly before ``Pickup Laptop``.
-3. *The slicing tool*: ``ButterKnife`` and ``Knife`` count as one type ``Knife`` where they are
-   picked up to slice or put down after slicing, since "a knife" names either.
-4. *Where the tool goes*: the receptacle of the ``Put`` that sets the slicing tool down is
-   ignored (any place will do).
+1. *Source-container Open/Close*: an ``Open X`` (X openable: Fridge, Microwave, Cabinet,
+   Drawer, Safe, Box, Laptop) and its matching ``Close X`` (the next one) are dropped when
+   nothing but a knife was put into ``X`` before the ``Open`` or between the two, and ``X`` is
+   not switched on or off between them: the container only hid an object (or the place where
+   it was sliced). Opening the fridge to take out what the plan cooled there is kept. When the
+   slicing tool is set down inside an openable ``X`` right after slicing, the ``Open X`` before
+   that ``Put`` and the next ``Close X`` (if nothing else is put in between) go too.
+2. *Laptop closing*: ``Close Laptop`` directly before ``Pickup Laptop`` is dropped (ALFRED
+   closes an open laptop before it can be carried).
+3. *Relocating what is to be cut*: a ``Pickup X``, ``Put X R`` pair directly followed by a
+   knife pickup and ``Slice X`` is dropped when ``X`` is sliceable, ``R`` is not a movable
+   container (Bowl, Box, Cup, Mug, Pan, Plate, Pot: there the pieces stay, as the task asks)
+   and a piece ``XSliced`` is picked up later: it only brought ``X`` to where it was cut.
+4. *Container first*: four consecutive steps ``Pickup M, Put M R, Pickup O, Put O M`` (``M`` a
+   movable container, ``O`` another object) become ``Pickup O, Put O M, Pickup M, Put M R``:
+   both orders leave ``O`` in ``M`` and ``M`` on ``R``.
+5. *Knives*: ``ButterKnife`` counts as ``Knife`` in every ``Pickup`` of a knife and in the
+   ``Put`` that sets a held knife down (slicing tool or task object alike), since "a knife"
+   names either; not when the instruction says "butter" (then it named the kind).
+6. *Where the tool goes*: the receptacle of the ``Put`` that sets the knife down after it
+   sliced is ``*`` (any place will do).
+7. *Lamps* (needs the instruction): ``DeskLamp`` and ``FloorLamp`` count as one type ``Lamp``
+   when the instruction contains none of the words desk, floor, table, standing, stand, tall,
+   bedside, nightstand (so it cannot tell which kind of lamp the room has).
+8. *Tables* (needs the instruction): the receptacles ``DiningTable``, ``CoffeeTable`` and
+   ``SideTable`` count as one ``Table`` when the instruction says "table" and none of the
+   words dining, kitchen, coffee, side, end, night, nightstand, bedside, breakfast, tv,
+   television, round, small, little, low, glass, center, centre, corner, square, wooden
+   (words that pick one kind of table). ``Desk``, ``Dresser`` and counters stay themselves.
+
+Rules 7 and 8 need positive evidence that the instruction is silent, so they apply only when
+the instruction is given (:func:`relax` with ``instruction=None`` skips them; rule 5 then
+merges knives). No rule changes which object ends in which place in which state.
 
 **Error categories** (after Embodied Agent Interface's planning errors), for a wrong plan:
 ``unparseable`` (no plan could be read), ``hallucinated_object`` (a type outside the vocabulary),
@@ -27,6 +52,7 @@ absent from the expert's). An episode can have several.
 
 from __future__ import annotations
 
+import re
 from collections import Counter
 from collections.abc import Iterable, Sequence
 
@@ -34,6 +60,17 @@ Triple = tuple[str, str, str | None]
 
 OPENABLE = {"Fridge", "Microwave", "Cabinet", "Drawer", "Safe", "Box", "Laptop"}
 TOOLS = {"Knife", "ButterKnife"}
+MOVABLE = {"Bowl", "Box", "Cup", "Mug", "Pan", "Plate", "Pot"}
+SLICEABLE = {"Apple", "Bread", "Lettuce", "Potato", "Tomato"}
+LAMPS = {"DeskLamp", "FloorLamp"}
+TABLES = {"DiningTable", "CoffeeTable", "SideTable"}
+_LAMP_KIND = re.compile(r"\b(desk|floor|table|standing|stand|tall|bedside|nightstand)\b", re.I)
+_TABLE_WORD = re.compile(r"\btables?\b", re.I)
+_TABLE_KIND = re.compile(
+    r"\b(dining|kitchen|coffee|side|end|night|nightstand|bedside|breakfast|tv|television|round|"
+    r"small|little|low|glass|center|centre|corner|square|wooden)\b",
+    re.I,
+)
 ERROR_CATEGORIES = (
     "unparseable",
     "hallucinated_object",
@@ -54,7 +91,7 @@ def as_triples(seq: Iterable[Sequence[str | None]]) -> list[Triple]:
     return out
 
 
-def relax(seq: Sequence[Triple]) -> list[Triple]:
+def relax(seq: Sequence[Triple], instruction: str | None = None) -> list[Triple]:
     """Remove and normalise the steps the instruction cannot determine (module docstring)."""
     steps = list(seq)
     drop: set[int] = set()
@@ -91,21 +128,76 @@ def relax(seq: Sequence[Triple]) -> list[Triple]:
     for i in range(len(steps) - 1):
         if steps[i][:2] == ("Close", "Laptop") and steps[i + 1][:2] == ("Pickup", "Laptop"):
             drop.add(i)
-    kept = [s for i, s in enumerate(steps) if i not in drop]
+    kept = _drop_relocation([s for i, s in enumerate(steps) if i not in drop])
+    kept = _container_first(kept)
+    merge_knives = instruction is None or "butter" not in instruction.lower()
     out: list[Triple] = []
     tool_in_hand = False
     sliced = False
     for a, o, r in kept:
         if a == "Pickup" and o in TOOLS:
             tool_in_hand, sliced = True, False
-            out.append((a, "Knife", r))
+            out.append((a, "Knife" if merge_knives else o, r))
             continue
         if a == "Slice":
             sliced = True
         if a == "Put" and o in TOOLS and tool_in_hand:
-            out.append((a, "Knife", "*" if sliced else r))
+            out.append((a, "Knife" if merge_knives else o, "*" if sliced else r))
             tool_in_hand = False
             continue
+        out.append((a, o, r))
+    if instruction is not None:
+        out = _merge_kinds(out, instruction)
+    return out
+
+
+def _drop_relocation(steps: list[Triple]) -> list[Triple]:
+    """Rule 3: ``Pickup X, Put X R`` that only carries ``X`` to where it is then sliced."""
+    drop: set[int] = set()
+    for i in range(len(steps) - 3):
+        (a1, x, _), (a2, x2, r), (a3, k, _), (a4, x4, _) = steps[i : i + 4]
+        if (
+            (a1, a2, a3, a4) == ("Pickup", "Put", "Pickup", "Slice")
+            and x == x2 == x4
+            and x in SLICEABLE
+            and k in TOOLS
+            and r not in MOVABLE
+            and any(s[:2] == ("Pickup", f"{x}Sliced") for s in steps[i + 4 :])
+        ):
+            drop |= {i, i + 1}
+    return [s for i, s in enumerate(steps) if i not in drop]
+
+
+def _container_first(steps: list[Triple]) -> list[Triple]:
+    """Rule 4: ``Pickup M, Put M R, Pickup O, Put O M`` → object first, then the container."""
+    out = list(steps)
+    i = 0
+    while i + 3 < len(out):
+        (a1, m, _), (a2, m2, r), (a3, o, _), (a4, o2, m3) = out[i : i + 4]
+        if (
+            (a1, a2, a3, a4) == ("Pickup", "Put", "Pickup", "Put")
+            and m in MOVABLE
+            and m == m2 == m3
+            and o == o2
+            and o != m
+        ):
+            out[i : i + 4] = [out[i + 2], out[i + 3], out[i], out[i + 1]]
+            i += 4
+            continue
+        i += 1
+    return out
+
+
+def _merge_kinds(steps: list[Triple], instruction: str) -> list[Triple]:
+    """Rules 7 and 8: one ``Lamp`` and one ``Table`` when the instruction names no kind."""
+    lamps = not _LAMP_KIND.search(instruction)
+    tables = bool(_TABLE_WORD.search(instruction)) and not _TABLE_KIND.search(instruction)
+    out: list[Triple] = []
+    for a, o, r in steps:
+        if lamps and o in LAMPS:
+            o = "Lamp"
+        if tables and r in TABLES:
+            r = "Table"
         out.append((a, o, r))
     return out
 
@@ -114,8 +206,11 @@ def exact_match(pred: Sequence[Triple], expert: Sequence[Triple]) -> bool:
     return list(pred) == list(expert)
 
 
-def relaxed_match(pred: Sequence[Triple], expert: Sequence[Triple]) -> bool:
-    return relax(pred) == relax(expert)
+def relaxed_match(
+    pred: Sequence[Triple], expert: Sequence[Triple], instruction: str | None = None
+) -> bool:
+    """Equal after :func:`relax` (give the instruction so rules 5, 7 and 8 can use it)."""
+    return relax(pred, instruction) == relax(expert, instruction)
 
 
 def error_categories(

@@ -11,15 +11,17 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from typing import Any
 
-from workbench.core.errors import LLMError, PlanParseError
+from workbench.core.errors import LLMConfigError, LLMError, PlanParseError
 from workbench.core.events import LLMResponse
 from workbench.core.types import Subgoal, Vocabulary
 from workbench.evals.alfred import TASK_TYPES, AlfredRecord, alfred_vocabulary
+from workbench.evals.fewshot import ExampleRetriever, FewShotConfig, check_fewshot
 from workbench.evals.metrics import as_triples, error_categories, exact_match, relaxed_match
-from workbench.planner.loop import SocraticLoop, StepView
+from workbench.llm.pricing import sum_costs
+from workbench.planner.loop import ExamplesProvider, SocraticLoop, StepView
 from workbench.planner.variants import VARIANTS
 from workbench.prompts import PromptLibrary
 
@@ -43,6 +45,15 @@ class PlanEvalConfig:
     model: dict[str, Any] | None = None
     """``ModelConfig`` fields; offline when omitted."""
     prompts_dir: str | None = None
+    fewshot: FewShotConfig | None = None
+    """For variants that show examples (``llm-planner``); the defaults when omitted."""
+
+
+def make_examples(variant: str, fewshot: FewShotConfig | None) -> ExamplesProvider | None:
+    """The examples provider a variant needs (``None`` for the zero-shot variants)."""
+    if not VARIANTS.get(variant).examples:
+        return None
+    return ExampleRetriever.from_config(fewshot or FewShotConfig()).render
 
 
 def _make_model(cfg: PlanEvalConfig) -> Any:
@@ -57,10 +68,15 @@ _WORKER: dict[str, Any] = {}
 def _worker_init(cfg: PlanEvalConfig) -> None:
     _WORKER["cfg"] = cfg
     _WORKER["model"] = _make_model(cfg)
+    _WORKER["examples"] = make_examples(cfg.variant, cfg.fewshot)
 
 
 def evaluate_record(
-    record: AlfredRecord, cfg: PlanEvalConfig, model: Any, vocab: Vocabulary
+    record: AlfredRecord,
+    cfg: PlanEvalConfig,
+    model: Any,
+    vocab: Vocabulary,
+    examples: ExamplesProvider | None = None,
 ) -> dict[str, Any]:
     responses: list[LLMResponse] = []
 
@@ -74,6 +90,7 @@ def evaluate_record(
         VARIANTS.get(cfg.variant),
         _VocabularyOnly(vocab),
         emit,
+        examples=examples,
     )
     expert = as_triples(record.expert_subgoals)
     pred: list[tuple[str, str, str | None]] | None
@@ -83,6 +100,8 @@ def evaluate_record(
         pred = [sg.as_triple() for sg in plan.subgoals]
     except PlanParseError as e:
         pred, error = None, str(e)
+    except LLMConfigError:
+        raise  # no record can succeed as configured: stop the evaluation
     except LLMError as e:
         pred, error = None, f"llm: {e}"
     return {
@@ -92,16 +111,20 @@ def evaluate_record(
         "predicted": [list(t) for t in pred] if pred is not None else None,
         "expert": [list(t) for t in expert],
         "exact": pred is not None and exact_match(pred, expert),
-        "relaxed": pred is not None and relaxed_match(pred, expert),
+        "relaxed": pred is not None and relaxed_match(pred, expert, record.instruction),
         "errors": error_categories(pred, expert, set(vocab.object_types)),
         "error": error,
         "llm_calls": len(responses),
         "tokens": sum(r.prompt_tokens + r.completion_tokens for r in responses),
+        "cost_usd": sum_costs(r.cost_usd for r in responses),
+        "cached_calls": sum(1 for r in responses if r.cached),
     }
 
 
 def _run_one(record: AlfredRecord) -> dict[str, Any]:
-    return evaluate_record(record, _WORKER["cfg"], _WORKER["model"], alfred_vocabulary())
+    return evaluate_record(
+        record, _WORKER["cfg"], _WORKER["model"], alfred_vocabulary(), _WORKER["examples"]
+    )
 
 
 def evaluate_plans(
@@ -111,14 +134,16 @@ def evaluate_plans(
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
     """Evaluate every record; returns the report (headline figures, breakdowns, episodes)."""
-    VARIANTS.get(cfg.variant)
+    if VARIANTS.get(cfg.variant).examples:
+        check_fewshot(cfg.fewshot or FewShotConfig())
     t0 = time.perf_counter()
     results: list[dict[str, Any]] = []
     if workers <= 1:
         model = _make_model(cfg)
         vocab = alfred_vocabulary()
+        examples = make_examples(cfg.variant, cfg.fewshot)
         for i, r in enumerate(records):
-            results.append(evaluate_record(r, cfg, model, vocab))
+            results.append(evaluate_record(r, cfg, model, vocab, examples))
             if progress:
                 progress(i + 1, len(records))
     else:
@@ -157,6 +182,11 @@ def build_report(
         "kind": "plans",
         "variant": cfg.variant,
         "model": cfg.model or {"provider": "offline"},
+        **(
+            {"fewshot": asdict(cfg.fewshot or FewShotConfig())}
+            if VARIANTS.get(cfg.variant).examples
+            else {}
+        ),
         "n": len(results),
         "subgoal_acc": _acc(results, "exact"),
         "relaxed_acc": _acc(results, "relaxed"),
@@ -164,6 +194,8 @@ def build_report(
         "errors": dict(sorted(errors.items())),
         "llm_calls": sum(r["llm_calls"] for r in results),
         "tokens": sum(r["tokens"] for r in results),
+        "cost_usd": sum_costs(r.get("cost_usd") for r in results),
+        "cached_calls": sum(r.get("cached_calls", 0) for r in results),
         "wall_s": round(wall_s, 2),
         "episodes": results,
     }

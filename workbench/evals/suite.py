@@ -16,8 +16,11 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from workbench.core.errors import LLMConfigError
+from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
+from workbench.llm.pricing import sum_costs
 
 
 @dataclass(frozen=True)
@@ -31,6 +34,8 @@ class SuiteEvalConfig:
     prompts_dir: str | None = None
     sessions_dir: str | None = None
     """Keep each episode's session here; temporary (and discarded) when omitted."""
+    fewshot: FewShotConfig | None = None
+    """For variants that show examples (``llm-planner``); the defaults when omitted."""
 
 
 _WORKER: dict[str, Any] = {}
@@ -45,6 +50,10 @@ def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
         _WORKER[key] = load_world(scene)
     if "model" not in _WORKER:
         _WORKER["model"] = build_model(ModelConfig(**(cfg.model or {})))
+    if "examples" not in _WORKER:
+        from workbench.evals.plans import make_examples
+
+        _WORKER["examples"] = make_examples(cfg.variant, cfg.fewshot)
     return _WORKER
 
 
@@ -63,13 +72,20 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         variant=cfg.variant,
         inject_rate=cfg.inject_rate,
         prompts_dir=cfg.prompts_dir,
+        fewshot=asdict(cfg.fewshot or FewShotConfig()) if env["examples"] else None,
     )
     with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
         root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
         runner = EpisodeRunner(
-            ecfg, world=env[f"world:{task.scene}"], model=env["model"], session_dir=root / task.id
+            ecfg,
+            world=env[f"world:{task.scene}"],
+            model=env["model"],
+            session_dir=root / task.id,
+            examples=env["examples"],
         )
         result = runner.run()
+    if isinstance(runner.error, LLMConfigError):
+        raise runner.error  # no task can succeed as configured: stop the evaluation
     gc = result["goal_conditions"] or {"satisfied": 0, "total": 0}
     expert = getattr(task, "expert", None)
     predicted_v1 = next((e.plan.subgoals for e in runner.log.events if e.kind == "plan"), [])
@@ -85,6 +101,8 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         "redos": result["redos"],
         "llm_calls": result["llm_calls"],
         "tokens": result["tokens"],
+        "cost_usd": result.get("cost_usd"),
+        "cached_calls": result.get("cached_calls", 0),
         "injected": sum(1 for e in runner.log.events if e.kind == "failure_injected"),
         "stop_reason": result["stop_reason"],
         "plan_exact": (
@@ -109,7 +127,10 @@ def evaluate_suite(
 ) -> dict[str, Any]:
     from workbench.planner.variants import VARIANTS
 
-    VARIANTS.get(cfg.variant)
+    if VARIANTS.get(cfg.variant).examples:
+        from workbench.evals.fewshot import check_fewshot
+
+        check_fewshot(cfg.fewshot or FewShotConfig())
     todo = list(tasks) if tasks is not None else suite_tasks(cfg.suite)
     t0 = time.perf_counter()
     rows: list[dict[str, Any]] = []
@@ -164,6 +185,8 @@ def build_suite_report(
         "injected": sum(r["injected"] for r in rows),
         "llm_calls": sum(r["llm_calls"] for r in rows),
         "tokens": sum(r["tokens"] for r in rows),
+        "cost_usd": sum_costs(r.get("cost_usd") for r in rows),
+        "cached_calls": sum(r.get("cached_calls", 0) for r in rows),
         "wall_s": round(wall_s, 2),
         "config": asdict(cfg),
         "episodes": rows,

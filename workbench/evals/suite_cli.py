@@ -9,6 +9,7 @@ from typing import Any
 def register_suite(evs: Any, common: Any, emit: Any, gate: Any) -> None:
     def cmd(args: argparse.Namespace) -> int:
         from workbench.evals.cli import _Bar, _model_dict
+        from workbench.evals.fewshot import fewshot_from_args
         from workbench.evals.suite import SuiteEvalConfig, evaluate_suite
         from workbench.evals.suites import suite_tasks
 
@@ -20,6 +21,7 @@ def register_suite(evs: Any, common: Any, emit: Any, gate: Any) -> None:
             inject_rate=args.inject_rate,
             prompts_dir=args.prompts_dir,
             sessions_dir=args.sessions,
+            fewshot=fewshot_from_args(args),
         )
         tasks = suite_tasks(args.suite)
         if args.limit:

@@ -31,6 +31,15 @@ logger = logging.getLogger(__name__)
 CACHE_FORMAT = 1
 """Version of the entry layout; entries of another version are misses."""
 
+CACHE_DIR_ENV = "WORKBENCH_CACHE_DIR"
+"""Overrides :func:`default_cache_dir`."""
+
+
+def default_cache_dir() -> Path:
+    """``$WORKBENCH_CACHE_DIR``, or ``.cache/llm/`` in the repository (evaluations cache there)."""
+    env = os.environ.get(CACHE_DIR_ENV, "").strip()
+    return Path(env).expanduser() if env else Path(__file__).resolve().parents[2] / ".cache" / "llm"
+
 
 def cache_key(
     provider: str,
@@ -55,6 +64,17 @@ def cache_key(
         allow_nan=False,
     )
     return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
+
+
+NOT_CACHED_BY_DEFAULT = frozenset({"offline", "replay"})
+"""Providers that evaluations do not cache unless asked: the offline reasoner answers in about a
+millisecond, and its answers change with its code, which no cache key sees; ``replay`` answers
+from a recording already."""
+
+
+def cached_by_default(provider: str) -> bool:
+    """Whether an evaluation wraps ``provider`` in a response cache when not told otherwise."""
+    return provider not in NOT_CACHED_BY_DEFAULT
 
 
 class ResponseCache:
@@ -196,6 +216,9 @@ class CachedModel(ChatModel):
 
     def config(self) -> dict[str, Any]:
         return {**self.inner.config(), "cache_dir": str(self.cache.directory)}
+
+    def begin_episode(self) -> None:
+        self.inner.begin_episode()
 
     def close(self) -> None:
         self.inner.close()

@@ -8,7 +8,7 @@ their own prices (``{"my-model": (0.2, 0.8)}``), which take precedence over the 
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -86,3 +86,9 @@ def cost_usd(model: str, usage: Usage, table: Mapping[str, ModelPrice]) -> float
     """What ``usage`` cost on ``model``, or ``None`` when the model's price is unknown."""
     price = lookup_price(model, table)
     return None if price is None else price.cost(usage)
+
+
+def sum_costs(costs: Iterable[float | None]) -> float | None:
+    """The total of the known costs; ``None`` when no cost is known (a free call counts 0)."""
+    known = [c for c in costs if c is not None]
+    return round(sum(known), 6) if known else None

@@ -117,6 +117,9 @@ class ChatModel(ABC):
         """What a session records to rebuild this provider (never a secret)."""
         return {"provider": self.provider, "model": self.model}
 
+    def begin_episode(self) -> None:  # noqa: B027 - optional hook
+        """An episode starts: a provider that follows a script (``replay``) rewinds it."""
+
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release connections."""
 

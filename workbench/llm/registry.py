@@ -67,11 +67,24 @@ def _openai(**options: Any) -> ChatModel:
     return OpenAIProvider(**options)
 
 
+@PROVIDERS.register("replay")
+def _replay(**options: Any) -> ChatModel:
+    from workbench.llm.replay import ReplayModel
+
+    if not options.get("session"):
+        raise ConfigError(
+            "replay needs a session: the recorded session's directory or its session.json "
+            "(--session PATH)"
+        )
+    _bind("replay", ReplayModel, options)
+    return ReplayModel(**options)
+
+
 def make_model(backend: str, **options: Any) -> ChatModel:
     """Build a chat model.
 
     Args:
-        backend: A provider id (``offline``, ``openai``) or ``provider/model``.
+        backend: A provider id (``offline``, ``openai``, ``replay``) or ``provider/model``.
         **options: The provider's constructor options. ``cache_dir`` wraps the model in a
             :class:`~workbench.llm.cache.CachedModel` over that directory. ``provider``, as
             found in a recorded ``config()``, must agree with ``backend``.

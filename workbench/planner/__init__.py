@@ -2,6 +2,7 @@
 
 from workbench.planner.grounding import Grounder, Grounding
 from workbench.planner.loop import (
+    ExamplesProvider,
     Limits,
     LoopState,
     PlannerEnv,
@@ -17,6 +18,7 @@ __all__ = [
     "Grounder",
     "Grounding",
     "Limits",
+    "ExamplesProvider",
     "LoopState",
     "ParsedPlan",
     "PlannerEnv",

@@ -21,7 +21,7 @@ from typing import Any, Protocol
 
 import cv2
 
-from workbench.core.errors import CancelledError, LLMError, PlanParseError
+from workbench.core.errors import CancelledError, ConfigError, LLMError, PlanParseError
 from workbench.core.events import (
     Feedback,
     LLMChunk,
@@ -43,6 +43,8 @@ from workbench.planner.variants import Variant
 from workbench.prompts import PromptLibrary
 
 Emit = Callable[[Any], None]
+ExamplesProvider = Callable[[str], str]
+"""Instruction → the solved examples to show the Task Planner, as prompt text (few-shot variants)."""
 
 _NOTHING_LEFT = re.compile(
     r"\b(no (more |further )?(steps?|subgoals?) (remain|left|are needed)|nothing (is )?left to do|"
@@ -126,7 +128,14 @@ class SocraticLoop:
         limits: Limits | None = None,
         vision_model: ChatModel | None = None,
         cancel: threading.Event | None = None,
+        examples: ExamplesProvider | None = None,
     ) -> None:
+        if variant.examples and examples is None:
+            raise ConfigError(
+                f"variant {variant.id!r} shows the Task Planner retrieved examples: "
+                "give the loop an examples provider"
+            )
+        self.examples = examples
         self.model = model
         self.vision_model = vision_model or model
         self.prompts = prompts
@@ -232,6 +241,8 @@ class SocraticLoop:
                     )
                 )
         variables["qa"] = qa_text.strip() or "(none)"
+        if self.examples is not None:
+            variables["examples"] = self.examples(instruction).strip() or "(no examples)"
         reply = self._call("tp", self.variant.plan_template, variables)
         parsed = parse_plan(reply, self.vocab.actions, self.grounder)
         plan = Plan(version=1, subgoals=parsed.subgoals, reason="initial plan")

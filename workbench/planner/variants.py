@@ -19,6 +19,9 @@ class Variant:
     """The Task Planner template."""
     vsr: bool
     """Vision-based Socratic Re-planning on failure; without it a failed step is passed over."""
+    examples: bool = False
+    """The Task Planner is shown solved examples (``{examples}``), retrieved per instruction by
+    an examples provider the caller hands to the loop (the planner layer retrieves nothing)."""
 
 
 VARIANTS: Registry[Variant] = Registry("planner variant")
@@ -51,6 +54,15 @@ for _v in (
         "cot",
         "tp",
         True,
+    ),
+    Variant(
+        "llm-planner",
+        "LLM-Planner-style few-shot baseline: no self-QA; the Task Planner imitates the k most "
+        "similar solved training examples; re-plans on failure like the others.",
+        None,
+        "tp_fewshot",
+        True,
+        examples=True,
     ),
 ):
     VARIANTS.register(_v.id, _v)

@@ -28,6 +28,7 @@ from workbench.core.events import (
     ValidityVerdict,
     parse_event,
 )
+from workbench.llm.pricing import sum_costs
 
 
 class SessionExport(BaseModel):
@@ -71,9 +72,9 @@ def summarize(events: list[Event]) -> dict[str, Any]:
     out: dict[str, Any] = {
         "llm_calls": len(calls),
         "tokens": sum(e.prompt_tokens + e.completion_tokens for e in calls),
-        "cost_usd": round(sum(e.cost_usd or 0.0 for e in calls), 6)
-        if any(e.cost_usd for e in calls)
-        else None,
+        "cost_usd": sum_costs(e.cost_usd for e in calls),
+        "llm_latency_s": round(sum(e.latency_s for e in calls), 4),
+        "cached_calls": sum(1 for e in calls if e.cached),
         "plan_versions": len(plans),
         "steps": sum(1 for e in events if isinstance(e, SubgoalFinished)),
     }
@@ -175,6 +176,7 @@ def render_transcript(export: SessionExport) -> str:
             f"**Result:** {verdict} — {s.get('stop_reason', '')}; "
             f"{s.get('steps', 0)} steps, {s.get('replans', 0)} re-plans, {s.get('redos', 0)} redos, "
             f"{s.get('llm_calls', 0)} LLM calls, {s.get('tokens', 0)} tokens"
+            + (f", ${s['cost_usd']:.4f}" if s.get("cost_usd") is not None else "")
             + (f", goal conditions {s['goal_conditions']}" if s.get("goal_conditions") else ""),
             "",
         ]

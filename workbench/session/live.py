@@ -116,6 +116,7 @@ class LiveSession:
         self._cancel = threading.Event()
         self._generation = 0
         self._plan_pending = False
+        self._pause_requested = False
         self._speed = self.config.speed
         self._model_config = self.config.model
         self._scene = self.config.scene
@@ -267,13 +268,17 @@ class LiveSession:
 
     def step(self) -> None:
         """Execute the next subgoal (with re-planning if it fails)."""
-        self._check_can_execute("Step")
-        self._enqueue("step")
+        with self._lock:
+            self._check_can_execute("Step")
+            self._enqueue("step")
+        self._set_status(Status.RUNNING, "starting a step")
 
     def run(self) -> None:
         """Execute subgoals one after another until the episode ends or Pause."""
-        self._check_can_execute("Run")
-        self._enqueue("run")
+        with self._lock:
+            self._check_can_execute("Run")
+            self._enqueue("run")
+        self._set_status(Status.RUNNING, "starting")
 
     def _check_can_execute(self, what: str) -> None:
         st = self._status
@@ -291,6 +296,7 @@ class LiveSession:
         st = self._status
         if st not in BUSY and not self._plan_pending:
             raise CommandRefused(f"nothing is running (status: {st.value})")
+        self._pause_requested = True
         self._cancel.set()
         self._enqueue("pause")
 
@@ -373,7 +379,7 @@ class LiveSession:
             except queue.Empty:
                 cmd = None
             if cmd is None:
-                if self._mode == "run":
+                if self._mode == "run" and not self._pause_requested:
                     self._do_step(continuing=True)
                 continue
             if cmd.name == "close":
@@ -577,14 +583,14 @@ class LiveSession:
         self._set_status(Status.READY, f"{n} subgoals planned: press Step or Run")
 
     def _on_step(self, cmd: _Command) -> None:
-        if not self._can_execute("Step"):
+        if self._pause_requested or not self._can_execute("Step"):
             return
         self._cancel.clear()
         self._mode = "idle"
         self._do_step(continuing=False)
 
     def _on_run(self, cmd: _Command) -> None:
-        if not self._can_execute("Run"):
+        if self._pause_requested or not self._can_execute("Run"):
             return
         self._cancel.clear()
         self._mode = "run"
@@ -595,9 +601,14 @@ class LiveSession:
         runner = self._runner
         if runner is None or runner.loop is None or runner.loop.state.plan is None:
             self._notice(f"nothing to {what.lower()}: type an instruction and press Plan")
+            self._set_status(Status.IDLE, "nothing planned")
             return False
         if runner.result is not None:
             self._notice("the episode is over: type an instruction and press Plan")
+            ok = bool(runner.result.get("success"))
+            self._set_status(
+                Status.SUCCEEDED if ok else Status.FAILED, runner.result["stop_reason"]
+            )
             return False
         return True
 
@@ -636,12 +647,14 @@ class LiveSession:
     def _on_pause(self, cmd: _Command) -> None:
         was_running = self._mode == "run" or self._status in BUSY
         self._mode = "idle"
+        self._pause_requested = False
         self._cancel.clear()
         if self._runner is not None and self._runner.result is None and was_running:
             self._set_status(Status.PAUSED, "paused: press Step or Run to continue")
 
     def _on_reset(self, cmd: _Command) -> None:
         self._mode = "idle"
+        self._pause_requested = False
         self._finish_episode("reset by the person")
         self._runner = None
         self._cancel.clear()

@@ -16,13 +16,21 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from workbench.core.errors import CancelledError, ConfigError, LLMError, PlanParseError, PromptError
+from workbench.core.errors import (
+    CancelledError,
+    ConfigError,
+    LLMError,
+    PlanParseError,
+    PromptError,
+    WorkbenchError,
+)
 from workbench.core.events import (
     EpisodeFinished,
     FailureArmed,
     FailureInjected,
     GoalSet,
     InstructionGiven,
+    LLMResponse,
     Motion,
     Notice,
     SessionStarted,
@@ -31,8 +39,9 @@ from workbench.core.events import (
 )
 from workbench.core.types import Goal, GoalReport, Subgoal, Vocabulary
 from workbench.core.world import MotionFrame, World
+from workbench.llm.pricing import sum_costs
 from workbench.llm.protocol import ChatModel
-from workbench.planner.loop import Limits, SocraticLoop, StepView, encode_jpeg
+from workbench.planner.loop import ExamplesProvider, Limits, SocraticLoop, StepView, encode_jpeg
 from workbench.planner.variants import VARIANTS
 from workbench.prompts import PromptLibrary
 from workbench.session.export import write_exports
@@ -56,7 +65,10 @@ class ModelConfig(BaseModel):
     session: str | None = None
     """For ``replay``: the recorded session to answer from."""
     chunk_delay_s: float = 0.0
-    """For ``offline``: pause between streamed chunks (the browser uses it to show streaming)."""
+    """For ``offline`` and ``replay``: pause between streamed chunks (the browser uses it to show
+    streaming)."""
+    cache_dir: str | None = None
+    """Answer repeated calls from a response cache in this directory (evaluations turn it on)."""
 
 
 class EpisodeConfig(BaseModel):
@@ -80,6 +92,9 @@ class EpisodeConfig(BaseModel):
     width: int = 320
     height: int = 240
     prompts_dir: str | None = None
+    fewshot: dict[str, Any] | None = None
+    """How the few-shot variant's examples were chosen (shots, pool, retriever); recorded
+    here, while the examples provider itself is handed to the runner by its caller."""
 
 
 def check_instruction(text: str) -> str:
@@ -167,11 +182,18 @@ class EpisodeRunner:
         session_dir: Path | None = None,
         sessions_root: Path | None = None,
         cancel: threading.Event | None = None,
+        examples: ExamplesProvider | None = None,
     ) -> None:
         instruction = check_instruction(config.instruction)
         if instruction != config.instruction:
             config = config.model_copy(update={"instruction": instruction})
         self.variant = VARIANTS.get(config.variant)
+        if self.variant.examples and examples is None:
+            raise ConfigError(
+                f"variant {config.variant!r} needs retrieved examples "
+                "(run it with `workbench run|eval ... --variant llm-planner [--shots N]`)"
+            )
+        self.examples = examples
         self.injections = [parse_injection(s) for s in config.inject]
         self.prompts = PromptLibrary(config.prompts_dir)
         self.prompts.validate_all()
@@ -195,6 +217,8 @@ class EpisodeRunner:
         self.loop: SocraticLoop | None = None
         self.goal: Goal | None = None
         self.result: dict[str, Any] | None = None
+        self.error: WorkbenchError | None = None
+        """What stopped the episode early (a failed model call, unusable output), if anything."""
         self._t0 = time.perf_counter()
         self._started = False
         self._rng = random.Random(f"inject:{config.seed}:{config.instruction}")
@@ -226,6 +250,7 @@ class EpisodeRunner:
         self._started = True
         cfg = self.config
         self.world.reset(cfg.seed)
+        self.model.begin_episode()
         self.log.emit(
             SessionStarted(
                 session_id=self.log.session_id,
@@ -252,6 +277,7 @@ class EpisodeRunner:
             self.log.emit,
             Limits(cfg.max_retries, cfg.max_replans, cfg.max_steps, cfg.max_failures),
             cancel=self.cancel,
+            examples=self.examples,
         )
 
     def plan(self) -> None:
@@ -305,6 +331,7 @@ class EpisodeRunner:
             if isinstance(e, SubgoalFinished)
         ]
         wall = round(time.perf_counter() - self._t0, 3)
+        answers = [e for e in self.log.events if isinstance(e, LLMResponse)]
         self.log.emit(
             EpisodeFinished(
                 success=success,
@@ -337,6 +364,10 @@ class EpisodeRunner:
             "redos": st.redos if st else 0,
             "llm_calls": st.llm_calls if st else 0,
             "tokens": st.tokens if st else 0,
+            "cost_usd": sum_costs(e.cost_usd for e in answers),
+            "llm_latency_s": round(sum(e.latency_s for e in answers), 4),
+            "cached_calls": sum(1 for e in answers if e.cached),
+            "error": str(self.error) if self.error is not None else None,
             "goal": self.goal.model_dump() if self.goal else None,
             "goal_conditions": (
                 {
@@ -361,6 +392,7 @@ class EpisodeRunner:
             self.loop.run()
             return self.finish()
         except (LLMError, PlanParseError, PromptError) as e:
+            self.error = e
             self.log.emit(Notice(level="error", message=str(e)))
             return self.finish(f"stopped: {e}")
         except CancelledError:
@@ -369,15 +401,18 @@ class EpisodeRunner:
 
 
 def build_model(cfg: ModelConfig) -> ChatModel:
+    """The chat model ``cfg`` describes (wrapped in a response cache when it names one)."""
     from workbench.llm.registry import make_model
 
     fields = {
         "offline": ("chunk_delay_s",),
         "openai": ("base_url", "model", "vision_model", "temperature", "max_tokens", "stream"),
-        "replay": ("session",),
+        "replay": ("session", "chunk_delay_s"),
     }.get(cfg.provider, ())
     data = cfg.model_dump(exclude_none=True)
     options = {k: data[k] for k in fields if k in data}
     if options.get("chunk_delay_s") == 0.0:
         options.pop("chunk_delay_s")
+    if cfg.cache_dir:
+        options["cache_dir"] = cfg.cache_dir
     return make_model(cfg.provider, **options)

@@ -279,7 +279,11 @@ def scene_path(scene_id: str) -> Path:
 
 
 def load_scene_file(path: str | Path) -> SceneSpec:
-    """Load and validate a scene file; any problem is a :class:`SceneFileError` naming the field."""
+    """Load and validate a scene file; any problem is a :class:`SceneFileError` naming the field.
+
+    A file with ``kind: tabletop`` is a tabletop scene and is validated by
+    :mod:`workbench.sim.tabletop_schema` instead (it returns a ``TabletopSceneSpec``).
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -293,6 +297,10 @@ def load_scene_file(path: str | Path) -> SceneSpec:
         raise SceneFileError(f"{path}: not valid YAML{where}") from None
     if not isinstance(data, dict):
         raise SceneFileError(f"{path}: a scene file must be a mapping of fields")
+    if data.get("kind") == "tabletop":
+        from workbench.sim.tabletop_schema import validate
+
+        return validate(data, path)
     try:
         spec = SceneSpec.model_validate(data)
     except ValidationError as e:

@@ -165,24 +165,30 @@ class WorkbenchApp:
                     batch.append(self._inbox.get_nowait())
                 except queue.Empty:
                     break
-            for it in batch:
-                if it is _STOP:
-                    return
-                if getattr(it, "kind", None) == "motion":
-                    if pending is None:
-                        pending = ({}, {}, None)
-                    pending[0].update(it.bodies)
-                    pending[1].update(it.joints)
-                    pending = (pending[0], pending[1], it.target)
-                    self.counts["motion"] += 1
-                    self.handled_seq = max(self.handled_seq, it.seq)
-                    continue
+            if any(it is _STOP for it in batch):
+                return
+            # One render pass reaches the browsers as one group: a line frozen out of the live
+            # tail and the shortened tail never show apart.
+            with self.server.atomic():
+                for it in batch:
+                    if getattr(it, "kind", None) == "motion":
+                        if pending is None:
+                            pending = ({}, {}, None)
+                        pending[0].update(it.bodies)
+                        pending[1].update(it.joints)
+                        pending = (pending[0], pending[1], it.target)
+                        self.counts["motion"] += 1
+                        self.handled_seq = max(self.handled_seq, it.seq)
+                        continue
+                    try:
+                        self._dispatch(it)
+                    except Exception:  # noqa: BLE001 - one bad event must not freeze the page
+                        logger.exception("rendering %s failed", getattr(it, "kind", it))
                 try:
-                    self._dispatch(it)
-                except Exception:  # noqa: BLE001 - one bad event must not freeze the page
-                    logger.exception("rendering %s failed", getattr(it, "kind", it))
+                    self.reasoning.flush()
+                except Exception:  # noqa: BLE001
+                    logger.exception("render pass failed")
             try:
-                self.reasoning.flush()
                 now = time.perf_counter()
                 if pending is not None and now - last_motion >= period:
                     self.scene_view.apply(*pending)

@@ -48,6 +48,19 @@ def draw_detections(
     return img
 
 
+def thumbnail(
+    rgb: np.ndarray, detections: list[Detection], width: int = 400, canvas: int = 640
+) -> np.ndarray:
+    """The frame with its boxes at ``width``, centred on a white strip ``canvas`` wide, so that it
+    shows at thumbnail size in a panel that stretches images to its full width."""
+    img = draw_detections(rgb, detections, width=width)
+    h, w = img.shape[:2]
+    out = np.full((h, max(canvas, w), 3), 255, np.uint8)
+    x0 = (out.shape[1] - w) // 2
+    out[:, x0 : x0 + w] = img
+    return out
+
+
 def load_frame(session_dir: Path | None, frame_path: str | None) -> np.ndarray | None:
     """Read a session's JPEG frame as RGB (``None`` when it is missing)."""
     if session_dir is None or not frame_path:

@@ -15,7 +15,7 @@ from typing import Any
 
 from workbench.core.errors import WorkbenchError
 from workbench.prompts import PromptLibrary, parse_template
-from workbench.ui.text import escape
+from workbench.ui.text import code, escape
 
 Notify = Callable[[Any, str, str, str], None]
 
@@ -116,7 +116,7 @@ class PromptsPanel:
         self.lib = PromptLibrary(prompts_dir)
         self.saved: list[tuple[str, str]] = []
         """``(template, hash)`` of every save, newest last."""
-        gui.add_markdown(f"<sub>Templates in `{escape(str(self.lib.directory))}`</sub>")
+        gui.add_markdown(f"<sub>Templates in {code(str(self.lib.directory))}</sub>")
         self.editors: dict[str, _Editor] = {}
         names = self.lib.names() or default_template_names()
         tabs = gui.add_tab_group()

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from workbench.ui.camera import draw_detections
+from workbench.ui.camera import thumbnail
 from workbench.ui.text import STATUS_ICONS, code, escape, line_markdown, shorten, yes_no
 
 PLANNING_PURPOSES = frozenset({"std", "cot", "tp"})
@@ -124,9 +124,7 @@ class VsrCard:
             self.folder = gui.add_folder(f"VSR · step {index + 1} · {subgoal}")
         with self.folder:
             if frame is not None:
-                self.image = gui.add_image(
-                    draw_detections(frame, detections, width=480), format="jpeg", order=0
-                )
+                self.image = gui.add_image(thumbnail(frame, detections), format="jpeg", order=0)
             head = f"❌ {code(subgoal)} failed"
             if hidden_reason:
                 head += f" · simulator (hidden from the planner): {code(hidden_reason)}"

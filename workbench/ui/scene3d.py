@@ -81,6 +81,8 @@ class SceneView:
         # responsive while things move.
         self.scene.configure_default_lights(enabled=True, cast_shadow=False)
         self.scene.configure_environment_map(hdri=None)
+        self.scene.add_light_ambient("/lights/ambient", intensity=0.9)
+        self.scene.add_light_directional("/lights/sun", intensity=1.2, position=(2.0, -3.0, 6.0))
         self._links: dict[tuple[str, str], _Link] = {}
         self._joints: dict[tuple[str, str], Any] = {}
         self._joint_values: dict[tuple[str, str], float] = {}
@@ -259,7 +261,7 @@ class SceneView:
                 if new_rgb != rgb:
                     h.color = new_rgb
                 link.meshes[0] = (h, new_rgb, new_vis)
-        self._follow_camera()
+        self._follow_camera(settle=True)
 
     def _set_pose(self, link: _Link, position: tuple[float, ...], quat: tuple[float, ...]) -> None:
         last = link.last
@@ -350,7 +352,7 @@ class SceneView:
             self._marker_label.text = target
 
     # -- camera ----------------------------------------------------------------------------
-    def _follow_camera(self) -> None:
+    def _follow_camera(self, settle: bool = False) -> None:
         """Keep the browsers' cameras over the agent's shoulder.
 
         The camera moves only once the agent has gone some way or turned (and at most
@@ -360,7 +362,7 @@ class SceneView:
         if not self.follow or self._agent_pose is None:
             return
         now = time.perf_counter()
-        if now - self._last_follow < 1 / FOLLOW_HZ:
+        if now - self._last_follow < 1 / FOLLOW_HZ and not settle:
             return
         pos, yaw = self._agent_pose
         if self._follow_at is not None:
@@ -372,8 +374,8 @@ class SceneView:
         self._follow_at = (pos.copy(), yaw)
         fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
         left = np.array([-fwd[1], fwd[0], 0.0])
-        eye = pos - 1.9 * fwd + 0.9 * left + np.array([0.0, 0.0, 2.5])
-        look = pos + 1.3 * fwd + np.array([0.0, 0.0, 0.7])
+        eye = pos - 2.1 * fwd + 0.7 * left + np.array([0.0, 0.0, 2.6])
+        look = pos + 1.0 * fwd + np.array([0.0, 0.0, 0.6])
         for client in self.server.get_clients().values():
             with client.atomic():
                 client.camera.position = tuple(eye)

@@ -18,6 +18,7 @@ from workbench.core.errors import CancelledError
 from workbench.core.types import Detection
 from workbench.llm.offline import affordances as af
 from workbench.llm.offline.canonical import render_plan
+from workbench.llm.offline.fewshot import imitate, read_examples
 from workbench.llm.offline.interpret import interpret
 from workbench.llm.offline.planning import KNIFE_HABITS, build_plan
 from workbench.llm.offline.replan import revise
@@ -33,7 +34,16 @@ from workbench.llm.protocol import (
     estimate_tokens,
 )
 
-TEMPLATES: tuple[str, ...] = ("std", "cot", "tp", "tp_nostd", "validity", "feedback", "replan")
+TEMPLATES: tuple[str, ...] = (
+    "std",
+    "cot",
+    "tp",
+    "tp_nostd",
+    "tp_fewshot",
+    "validity",
+    "feedback",
+    "replan",
+)
 """The prompt templates the reasoner can answer."""
 
 _PURPOSE_DEFAULT = {
@@ -100,6 +110,7 @@ class OfflineReasoner(ChatModel):
             "cot": self._cot,
             "tp": self._tp,
             "tp_nostd": self._tp_nostd,
+            "tp_fewshot": self._tp_fewshot,
             "validity": self._validity,
             "feedback": self._feedback,
             "replan": self._replan,
@@ -152,7 +163,13 @@ class OfflineReasoner(ChatModel):
         if handler is None:
             fallback = _PURPOSE_DEFAULT.get(request.purpose)
             if fallback == "tp":
-                fallback = "tp" if "qa" in request.inputs else "tp_nostd"
+                fallback = (
+                    "tp_fewshot"
+                    if "examples" in request.inputs
+                    else "tp"
+                    if "qa" in request.inputs
+                    else "tp_nostd"
+                )
             handler = self._answers.get(fallback or "")
         if handler is None:
             return (
@@ -188,6 +205,17 @@ class OfflineReasoner(ChatModel):
                 interpret(self._instruction(request), types), types, _actions(request.inputs)
             )
         )
+
+    def _tp_fewshot(self, request: ChatRequest) -> str:
+        """Imitate the first solved example of the same kind (objects substituted); with none,
+        plan zero-shot from the instruction."""
+        types = object_types(request.inputs)
+        analysis = interpret(self._instruction(request), types)
+        examples = read_examples(str(request.inputs.get("examples", "") or ""))
+        steps = imitate(analysis, examples, types)
+        if steps is None:
+            steps = build_plan(analysis, types, _actions(request.inputs), self.knife_habit)
+        return _plan_answer(steps)
 
     def _validity(self, request: ChatRequest) -> str:
         seen = look(

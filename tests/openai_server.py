@@ -1,0 +1,257 @@
+"""A scripted OpenAI-wire-format HTTP server on a real loopback socket, for tests.
+
+Nothing in httpx is mocked: this is a real HTTP/1.1 server (chunked transfer encoding,
+keep-alive) whose answers each test scripts, byte by byte where it matters. Behaviours are
+consumed one per request (``server.then(...)``); ``server.default`` answers the rest.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import select
+import socket
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from typing import Any
+
+
+@dataclass
+class Seen:
+    """One request as the server received it."""
+
+    path: str
+    headers: dict[str, str]
+    body: dict[str, Any]
+    client_port: int
+    raw: bytes
+
+
+Behaviour = Callable[["Handler", dict[str, Any]], None]
+
+
+@dataclass
+class WireServer:
+    """A scripted OpenAI-compatible server; behaviours are consumed one per request."""
+
+    httpd: ThreadingHTTPServer
+    script: deque[Behaviour] = field(default_factory=deque)
+    seen: list[Seen] = field(default_factory=list)
+    stop: threading.Event = field(default_factory=threading.Event)
+    lock: threading.Lock = field(default_factory=threading.Lock)
+    active: int = 0
+    max_active: int = 0
+    default: Behaviour | None = None
+    clients: list[Any] = field(default_factory=list)
+    """Providers to close when the server stops."""
+
+    @property
+    def port(self) -> int:
+        return self.httpd.server_address[1]
+
+    @property
+    def url(self) -> str:
+        return f"http://127.0.0.1:{self.port}/v1"
+
+    @property
+    def host(self) -> str:
+        return f"127.0.0.1:{self.port}"
+
+    def then(self, *behaviours: Behaviour) -> WireServer:
+        self.script.extend(behaviours)
+        return self
+
+    def next_behaviour(self) -> Behaviour:
+        with self.lock:
+            if self.script:
+                return self.script.popleft()
+        if self.default is not None:
+            return self.default
+        return reply_json(500, {"error": {"message": "test server: nothing scripted"}})
+
+
+class Handler(BaseHTTPRequestHandler):
+    protocol_version = "HTTP/1.1"
+    server: ThreadingHTTPServer
+
+    def setup(self) -> None:
+        super().setup()
+        self.connection.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+
+    def log_message(self, format: str, *args: Any) -> None:
+        pass
+
+    @property
+    def wire(self) -> WireServer:
+        return self.server.wire  # type: ignore[attr-defined]
+
+    def do_POST(self) -> None:
+        raw = self.rfile.read(int(self.headers.get("Content-Length", "0")))
+        wire = self.wire
+        body = json.loads(raw) if raw else {}
+        with wire.lock:
+            wire.seen.append(
+                Seen(self.path, dict(self.headers.items()), body, self.client_address[1], raw)
+            )
+            wire.active += 1
+            wire.max_active = max(wire.max_active, wire.active)
+        try:
+            if self.path != "/v1/chat/completions":
+                self._plain(404, b"Not Found")
+                return
+            wire.next_behaviour()(self, body)
+        finally:
+            with wire.lock:
+                wire.active -= 1
+
+    # --- writing helpers for behaviours
+
+    def _plain(self, status: int, body: bytes, ctype: str = "text/plain") -> None:
+        self.send_response(status)
+        self.send_header("Content-Type", ctype)
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        self.wfile.write(body)
+
+    def start_chunked(self, ctype: str = "text/event-stream") -> None:
+        self.send_response(200)
+        self.send_header("Content-Type", ctype)
+        self.send_header("Transfer-Encoding", "chunked")
+        self.send_header("Cache-Control", "no-cache")
+        self.end_headers()
+        self.wfile.flush()
+
+    def chunk(self, data: bytes) -> None:
+        if data:
+            self.wfile.write(b"%x\r\n%s\r\n" % (len(data), data))
+            self.wfile.flush()
+
+    def end_chunked(self) -> None:
+        self.wfile.write(b"0\r\n\r\n")
+        self.wfile.flush()
+
+    def abort(self) -> None:
+        """Drop the connection on the floor, without finishing the response."""
+        self.close_connection = True
+        self.connection.shutdown(socket.SHUT_RDWR)
+
+    def wait_for_client_close(self, timeout: float) -> float | None:
+        """Block until the client closes the connection; the time it did, or None."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not self.wire.stop.is_set():
+            ready, _, _ = select.select([self.connection], [], [], 0.02)
+            if ready:
+                try:
+                    if not self.connection.recv(1024):
+                        self.close_connection = True
+                        return time.monotonic()
+                except OSError:
+                    self.close_connection = True
+                    return time.monotonic()
+        return None
+
+
+@contextlib.contextmanager
+def serve() -> Iterator[WireServer]:
+    """A :class:`WireServer` on 127.0.0.1 (a free port) for the duration of the block."""
+    httpd = ThreadingHTTPServer(("127.0.0.1", 0), Handler)
+    httpd.daemon_threads = True
+    wire = WireServer(httpd)
+    httpd.wire = wire  # type: ignore[attr-defined]
+    thread = threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": 0.01})
+    thread.daemon = True
+    thread.start()
+    try:
+        yield wire
+    finally:
+        for client in wire.clients:
+            client.close()
+        wire.stop.set()
+        httpd.shutdown()
+        httpd.server_close()
+
+
+# --------------------------------------------------------------------------- behaviours
+
+
+def event(delta: str | None = None, finish: str | None = None, usage: dict | None = None) -> bytes:
+    obj: dict[str, Any] = {"id": "c1", "object": "chat.completion.chunk", "model": "m"}
+    obj["choices"] = (
+        []
+        if delta is None and finish is None
+        else [
+            {
+                "index": 0,
+                "delta": {} if delta is None else {"content": delta},
+                "finish_reason": finish,
+            }
+        ]
+    )
+    if usage is not None:
+        obj["usage"] = usage
+    return b"data: " + json.dumps(obj, ensure_ascii=False).encode() + b"\n\n"
+
+
+def sse_body(texts: list[str], usage: dict | None = None, done: bool = True) -> bytes:
+    body = b'data: {"choices":[{"index":0,"delta":{"role":"assistant"}}]}\n\n'
+    body += b"".join(event(t) for t in texts)
+    body += event(finish="stop")
+    if usage is not None:
+        body += event(usage=usage)
+    if done:
+        body += b"data: [DONE]\n\n"
+    return body
+
+
+def stream_bytes(body: bytes, cut: int | None = None, delay: float = 0.0) -> Behaviour:
+    """Send ``body`` chunked, in pieces of ``cut`` bytes (at arbitrary byte boundaries)."""
+
+    def behave(h: Handler, _body: dict) -> None:
+        h.start_chunked()
+        pieces = [body] if cut is None else [body[i : i + cut] for i in range(0, len(body), cut)]
+        for piece in pieces:
+            h.chunk(piece)
+            if delay:
+                time.sleep(delay)
+        h.end_chunked()
+
+    return behave
+
+
+def stream_text(texts: list[str], usage: dict | None = None, **kw: Any) -> Behaviour:
+    return stream_bytes(sse_body(texts, usage), **kw)
+
+
+def reply_json(status: int, obj: Any, headers: dict[str, str] | None = None) -> Behaviour:
+    def behave(h: Handler, _body: dict) -> None:
+        data = json.dumps(obj).encode()
+        h.send_response(status)
+        h.send_header("Content-Type", "application/json")
+        h.send_header("Content-Length", str(len(data)))
+        for k, v in (headers or {}).items():
+            h.send_header(k, v)
+        h.end_headers()
+        h.wfile.write(data)
+
+    return behave
+
+
+def completion_json(text: str, usage: dict | None = None) -> dict[str, Any]:
+    obj: dict[str, Any] = {
+        "id": "c1",
+        "object": "chat.completion",
+        "choices": [
+            {"index": 0, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}
+        ],
+    }
+    if usage is not None:
+        obj["usage"] = usage
+    return obj
+
+
+def hang(h: Handler, _body: dict) -> None:
+    h.wire.stop.wait(10)
