@@ -25,6 +25,7 @@ rules:
   - A box or the drawer must be open before anything is put into it or taken out of it.
   - Blocks, cups and the ball can be picked up; the boxes, the drawer and the plate stay where they are.
   - Cups stack on top of each other, and a block or the ball fits into a cup; a block can go on top of another block.
+  - The colour order is red, blue, green, yellow. A stack in colour order has the red one at the bottom and the yellow one on top; reverse colour order is the other way round.
   - Push slides an object along the table, against the object named second (Push(Ball, RedBox)), or forward when none is named.
   - Put(Object, Table) sets an object down on a free spot of the table.
 

@@ -55,9 +55,13 @@ def test_controller_glitch_is_redone_without_replanning(run_episode) -> None:
 
 
 def _kinds():
-    from workbench.sim import FAILURES
+    from workbench.sim import load_world
 
-    return [k for k in FAILURES.keys() if k != "controller_glitch"]
+    world = load_world("kitchen-v1")
+    try:
+        return [k for k in world.failure_kinds() if k != "controller_glitch"]
+    finally:
+        world.close()
 
 
 @pytest.mark.parametrize("kind", _kinds())

@@ -245,7 +245,9 @@ def test_tfidf_retrieval_returns_the_k_most_similar_deterministically() -> None:
 
 
 def test_example_rendering() -> None:
-    text = render_example(_rec(0, "Put a mug away.", [["Pickup", "Mug", None], ["Put", "Mug", "Shelf"]]))
+    text = render_example(
+        _rec(0, "Put a mug away.", [["Pickup", "Mug", None], ["Put", "Mug", "Shelf"]])
+    )
     assert text == "Task: Put a mug away.\nPlan:\n1. Pickup(Mug)\n2. Put(Mug, Shelf)"
 
 

@@ -99,3 +99,89 @@ E = [P, PUT, ("Pickup", "Mug", None), ("Put", "Mug", "CounterTop")]
 def test_error_categories(pred, cats) -> None:
     vocab = {"Apple", "Mug", "DiningTable", "CounterTop", "Fridge", "Cup"}
     assert error_categories(pred, E, vocab) == cats
+
+
+KNIFE, SLICE = ("Pickup", "Knife", None), ("Slice", "Apple", None)
+
+
+def test_relaxed_drops_carrying_the_whole_object_to_where_it_is_cut() -> None:
+    cut_there = [
+        P,
+        ("Put", "Apple", "DiningTable"),
+        KNIFE,
+        SLICE,
+        ("Put", "Knife", "DiningTable"),
+        ("Pickup", "AppleSliced", None),
+        ("Put", "AppleSliced", "CounterTop"),
+    ]
+    cut_where_it_is = [c for c in cut_there if c not in (P, ("Put", "Apple", "DiningTable"))]
+    assert relaxed_match(cut_where_it_is, cut_there)
+    # into a container that keeps the pieces (Stack): the put is the task, not a relocation
+    in_pot = [P, ("Put", "Apple", "Pot"), KNIFE, SLICE, ("Pickup", "AppleSliced", None)]
+    assert relax(in_pot)[:2] == [P, ("Put", "Apple", "Pot")]
+    # no piece is picked up afterwards: where it was cut is where it stays
+    stays = [P, ("Put", "Apple", "DiningTable"), KNIFE, SLICE]
+    assert relax(stays) == stays
+
+
+def test_relaxed_container_first_equals_object_first() -> None:
+    object_first = [
+        ("Pickup", "Watch", None),
+        ("Put", "Watch", "Bowl"),
+        ("Pickup", "Bowl", None),
+        ("Put", "Bowl", "Shelf"),
+    ]
+    container_first = [
+        ("Pickup", "Bowl", None),
+        ("Put", "Bowl", "Shelf"),
+        ("Pickup", "Watch", None),
+        ("Put", "Watch", "Bowl"),
+    ]
+    assert relaxed_match(container_first, object_first)
+    assert not exact_match(container_first, object_first)
+    # a different container or place is still wrong
+    assert not relaxed_match(container_first, object_first[:3] + [("Put", "Bowl", "Desk")])
+
+
+def test_relaxed_knives_unless_the_instruction_says_butter_knife() -> None:
+    a = [("Pickup", "ButterKnife", None), ("Put", "ButterKnife", "Drawer")]
+    b = [("Pickup", "Knife", None), ("Put", "Knife", "Drawer")]
+    assert relaxed_match(a, b)
+    assert relaxed_match(a, b, "Put a clean knife in a drawer.")
+    assert not relaxed_match(a, b, "Put a clean butter knife in a drawer.")
+
+
+@pytest.mark.parametrize(
+    "instruction, same",
+    [
+        ("Examine the credit card by the light of the lamp.", True),
+        ("pick up keys, turn on lamp", True),
+        ("Look at the book under the floor lamp.", False),
+        ("Turn on the lamp on the desk while holding a pen.", False),
+        ("Pick up the book and turn on the tall lamp.", False),
+        (None, False),
+    ],
+)
+def test_relaxed_lamp_kind_only_when_the_instruction_names_none(instruction, same) -> None:
+    desk = [("Pickup", "Book", None), ("ToggleOn", "DeskLamp", None)]
+    floor = [("Pickup", "Book", None), ("ToggleOn", "FloorLamp", None)]
+    assert relaxed_match(desk, floor, instruction) is same
+
+
+@pytest.mark.parametrize(
+    "instruction, same",
+    [
+        ("Put a watch on a table.", True),
+        ("Put a watch on the dining table.", False),
+        ("Put a watch on the small table.", False),
+        ("Put a watch on the coffee table.", False),
+        ("Put a watch on the dresser.", False),
+        (None, False),
+    ],
+)
+def test_relaxed_table_kind_only_when_the_instruction_names_none(instruction, same) -> None:
+    dining = [("Pickup", "Watch", None), ("Put", "Watch", "DiningTable")]
+    side = [("Pickup", "Watch", None), ("Put", "Watch", "SideTable")]
+    assert relaxed_match(dining, side, instruction) is same
+    desk = [("Pickup", "Watch", None), ("Put", "Watch", "Desk")]
+    assert not relaxed_match(dining, desk, "Put a watch on a table.")

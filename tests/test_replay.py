@@ -14,12 +14,21 @@ import shutil
 import subprocess
 import sys
 import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import pytest
-from openai_server import Behaviour, Handler, WireServer, reply_json, serve, stream_text
+from openai_server import (
+    Behaviour,
+    Handler,
+    WireServer,
+    real_llama_server,
+    reply_json,
+    serve,
+    stream_text,
+)
 
 from workbench.core.errors import CancelledError, ConfigError, LLMError
 from workbench.llm.protocol import ChatRequest, Message
@@ -167,6 +176,42 @@ def test_run_with_the_replay_backend(offline_session: Path, tmp_path: Path) -> N
     assert last.startswith("error: replay diverged at call 1 (std, template 'std'): ")
     assert "input 'instruction' differs" in last and "on the table" in last
     assert (out / "events.jsonl").is_file()
+
+
+def test_serve_answers_from_a_recording_episode_after_episode(tmp_path: Path) -> None:
+    """The browser's live session with ``--backend replay``: each new episode starts over."""
+    from workbench.session.live import LiveConfig, LiveSession, Status
+    from workbench.session.runner import ModelConfig
+
+    recorded = tmp_path / "recorded"
+    assert wb("run", "--instruction", MUG, "--out", str(recorded), "--quiet").returncode == 0
+    model = ModelConfig(provider="replay", session=str(recorded))
+    live = LiveSession(LiveConfig(sessions_root=tmp_path / "live", speed=10.0, model=model))
+    live.start()
+    try:
+        assert live.wait_ready(120)
+        for _ in range(2):
+            live.plan(MUG)
+            _wait_for(lambda: live.status == Status.READY)
+            live.run()
+            _wait_for(lambda: live.status in (Status.SUCCEEDED, Status.FAILED))
+            assert live.status == Status.SUCCEEDED
+    finally:
+        live.close()
+    sessions = sorted((tmp_path / "live").iterdir())
+    assert len(sessions) == 2
+    for session in sessions:
+        assert load_export(session).config["model"]["provider"] == "replay"
+        assert wb("replay", str(session)).returncode == 0
+
+
+def _wait_for(pred: Any, timeout: float = 90.0) -> None:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if pred():
+            return
+        time.sleep(0.02)
+    raise AssertionError("timed out")
 
 
 @pytest.mark.parametrize(
@@ -550,3 +595,51 @@ def test_recorded_failure_is_replayed_as_a_failure(tmp_path: Path) -> None:
     assert model.name == "replay/openai/m"
     with pytest.raises(LLMError, match="^endpoint unreachable: 127.0.0.1:9$"):
         model.generate(_request("std", "std", "h"))
+
+
+# --------------------------------------------------------------------------- a real model server
+
+
+@pytest.fixture(scope="module")
+def llama() -> Iterator[str]:
+    with real_llama_server() as url:
+        yield url
+
+
+@pytest.mark.integration
+def test_run_against_a_real_llama_server_and_replay(llama: str, tmp_path: Path) -> None:
+    """``workbench run`` over real HTTP to llama.cpp (a 135M model: the plan may well be bad).
+
+    What must hold is the protocol: the calls stream, report real usage, are recorded; the run
+    ends with exit 0 or 1 (never a configuration error), one line when the model's output or a
+    refused image stops it; and the recorded session replays exactly.
+    """
+    out = tmp_path / "s"
+    p = wb(
+        "run",
+        "--instruction",
+        MUG,
+        "--backend",
+        "openai",
+        "--base-url",
+        llama,
+        "--model",
+        "smollm2",
+        "--max-tokens",
+        "160",
+        "--out",
+        str(out),
+        "--json",
+    )
+    assert p.returncode in (0, 1), p.stderr[-2000:]
+    assert "Traceback" not in p.stderr
+    result = json.loads(p.stdout)
+    export = load_export(out)
+    answers = [e for e in export.events if e.kind == "llm_response"]
+    assert answers and all(not a.tokens_estimated and a.completion_tokens > 0 for a in answers)
+    assert all(a.model == "openai/smollm2" for a in answers)
+    if result["error"]:
+        assert lines(p.stderr)[-1].startswith("error: ")
+    p = wb("replay", str(out), "--json")
+    assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
+    assert json.loads(p.stdout)["identical"] is True

@@ -88,7 +88,9 @@ def _common(p: argparse.ArgumentParser) -> None:
     from workbench.cli import add_model_args
     from workbench.evals.fewshot import add_fewshot_args
 
-    p.add_argument("--variant", default="socratic", help="socratic, static, no-std, cot, llm-planner")
+    p.add_argument(
+        "--variant", default="socratic", help="socratic, static, no-std, cot, llm-planner"
+    )
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     p.add_argument("--report", metavar="DIR", help="write report.json, report.md and a PNG chart")

@@ -40,7 +40,9 @@ rules, applied in this order:
 
 Rules 7 and 8 need positive evidence that the instruction is silent, so they apply only when
 the instruction is given (:func:`relax` with ``instruction=None`` skips them; rule 5 then
-merges knives). No rule changes which object ends in which place in which state.
+merges knives). Rules 1-4 drop or reorder steps without changing where the task's objects end
+or in which state; rule 6 ignores only where the tool is left; rules 5, 7 and 8 merge only kinds
+the instruction does not tell apart.
 
 **Error categories** (after Embodied Agent Interface's planning errors), for a wrong plan:
 ``unparseable`` (no plan could be read), ``hallucinated_object`` (a type outside the vocabulary),

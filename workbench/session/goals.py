@@ -12,6 +12,8 @@ from workbench.core.types import Goal, Vocabulary
 
 
 def goal_for_instruction(instruction: str, vocab: Vocabulary) -> Goal | None:
+    if "Push" in vocab.actions:
+        return _tabletop_goal(instruction, vocab)
     from workbench.llm.offline import interpret
 
     try:
@@ -35,4 +37,22 @@ def goal_for_instruction(instruction: str, vocab: Vocabulary) -> Goal | None:
         mrecep_target=getattr(analysis, "mrecep_target", "") or "",
         toggle_target=getattr(analysis, "toggle_target", "") or "",
         object_sliced=bool(getattr(analysis, "object_sliced", False)) or obj.endswith("Sliced"),
+    )
+
+
+def _tabletop_goal(instruction: str, vocab: Vocabulary) -> Goal | None:
+    """The tabletop's goal: explicit conditions read from the instruction (where each object
+    ends up, what is pushed against what, which lids must end open or closed)."""
+    from workbench.llm.offline.tabletop_language import goal_conditions, read_instruction
+
+    try:
+        conditions = goal_conditions(read_instruction(instruction, vocab.object_types).ops)
+    except Exception:  # noqa: BLE001 - an unreadable instruction simply has no goal
+        return None
+    if not conditions:
+        return None
+    return Goal(
+        task_type="Tabletop",
+        object_target=str(conditions[0]["object"]),
+        conditions=conditions,
     )

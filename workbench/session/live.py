@@ -130,6 +130,8 @@ class LiveSession:
         self._runner: EpisodeRunner | None = None
         self._mode = "idle"
         self._last_motion = 0.0
+        self.failures: tuple[str, ...] = ()
+        """The failure kinds of the current scene (set when its world is built)."""
         self.geometry: Any = None
         """The current world's geometry (set on the runner thread when the scene is loaded)."""
         self.last_world: WorldShown | None = None
@@ -310,7 +312,7 @@ class LiveSession:
 
     def inject(self, kind: str) -> None:
         """Arm a failure kind: it fires at the next subgoal where it applies."""
-        kinds = failure_kinds()
+        kinds = list(self.failures) or failure_kinds()
         if kind not in kinds:
             raise CommandRefused(f"unknown failure {kind!r} (known: {', '.join(kinds)})")
         self._enqueue("inject", kind)
@@ -426,7 +428,8 @@ class LiveSession:
         self._world = world
         self._scene = scene
         self.geometry = scene_geometry(world)
-        self._publish(SceneLoaded(scene, self.geometry))
+        self.failures = tuple(world.failure_kinds())
+        self._publish(SceneLoaded(scene, self.geometry, self.failures))
         world.reset(self.config.seed)
         self._show_world()
         self._set_status(Status.IDLE, f"{scene} loaded")

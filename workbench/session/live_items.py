@@ -76,6 +76,8 @@ class SceneLoaded:
     scene: str
     geometry: Any
     """Whatever the world offers for drawing (see :func:`scene_geometry`), or ``None``."""
+    failures: tuple[str, ...] = ()
+    """The failure kinds that apply in this scene (for the Inject dropdown)."""
     kind: str = "scene"
 
 

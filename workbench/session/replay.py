@@ -192,15 +192,20 @@ def compare(
         break
     end = _end_seq(replayed_events)
     if recorded.final_plan != replayed.final_plan:
+        old_plan, new_plan = recorded.final_plan, replayed.final_plan
+        at = next(
+            (i for i, (a, b) in enumerate(zip(old_plan, new_plan, strict=False)) if a != b),
+            min(len(old_plan), len(new_plan)),
+        )
+        old_sg = old_plan[at] if at < len(old_plan) else "nothing"
+        new_sg = new_plan[at] if at < len(new_plan) else "nothing"
         found.append(
             Divergence(
                 "plan",
-                "final plan: recorded ["
-                + ", ".join(recorded.final_plan)
-                + "], replayed ["
-                + ", ".join(replayed.final_plan)
-                + "]",
-                seq=end,
+                f"final plan: recorded {len(old_plan)} subgoals, replayed {len(new_plan)}; "
+                f"subgoal {at + 1} is {old_sg} in the recording, {new_sg} in the replay",
+                at + 1,
+                end,
             )
         )
     if recorded.finished:

@@ -64,7 +64,9 @@ def register(sub: Any) -> None:
         "--out", metavar="DIR", help="keep the replayed session here (default: discarded)"
     )
     p.add_argument(
-        "--prompts-dir", help="render prompts from this directory instead of the recorded one"
+        "--prompts-dir",
+        metavar="DIR",
+        help="render prompts from this directory instead of the recorded one",
     )
     p.add_argument("--verbose", action="store_true", help="show the replayed episode's progress")
     p.set_defaults(func=cmd_replay)

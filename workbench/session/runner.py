@@ -228,6 +228,11 @@ class EpisodeRunner:
 
         for kind, _ in self.injections:
             FAILURES.get(kind)
+            if kind not in world.failure_kinds():
+                raise ConfigError(
+                    f"failure kind {kind!r} does not apply to scene {world.scene_id!r} "
+                    f"(it has: {', '.join(world.failure_kinds())})"
+                )
 
     @property
     def session_dir(self) -> Path:

@@ -35,6 +35,8 @@ class FailureKind:
     """Base class: ``applies`` decides, ``hooks`` acts inside the execution."""
 
     name: str = ""
+    household: bool = True
+    """Implemented by the household controller (the tabletop implements its kinds itself)."""
 
     def available(self, world: KitchenWorld) -> bool:
         """Whether the scene has what this kind needs at all."""
@@ -280,9 +282,11 @@ def drop(ctl: Controller, oid: str, jitter: float) -> str:
 class ObjectRemoved(FailureKind):
     """``object_removed``: the Pickup target vanishes just as the agent arrives.
 
-    Applies to a Pickup with a chosen instance. On arrival that instance (with anything inside it)
-    is taken out of the scene (parked out of sight, marked removed), so the Pickup fails
-    NOT_VISIBLE. Other instances of the type stay; a later Pickup of the type chooses one of them.
+    Applies to a Pickup with a chosen instance when another instance of the type is in the
+    scene (so a re-plan can still reach the goal: removing the only apple would end every
+    planner's episode alike and measure nothing). On arrival that instance (with anything
+    inside it) is taken out of the scene (parked out of sight, marked removed), so the Pickup
+    fails NOT_VISIBLE. The other instances stay; a later Pickup of the type chooses one of them.
     """
 
     name = "object_removed"
@@ -294,6 +298,8 @@ class ObjectRemoved(FailureKind):
             and subgoal.object in ctl.types
             and rules.is_pickupable(subgoal.object)
             and ctl.select_object(subgoal.object) is not None
+            and sum(1 for o in ctl.active_objects(subgoal.object) if not ctl.state.objects[o].held)
+            >= 2
         )
 
     def hooks(self, world: KitchenWorld, rng: np.random.Generator) -> Hooks:
@@ -315,5 +321,31 @@ class _Removed(Hooks):
         return None
 
 
-for _kind in (ControllerGlitch(), DoorClosed(), ObjectMoved(), GraspSlip(), ObjectRemoved()):
+class LidClosed(FailureKind):
+    """``lid_closed``: a box lid (or a tabletop drawer) shuts just before a Put into it.
+
+    Applies on the tabletop only (``workbench.sim.tabletop_failures`` does it there): to a Put
+    into an open lidded box or drawer while the object is held; the lid swings shut as the arm
+    arrives, so the Put fails LID_CLOSED. Household scenes have no lids (``door_closed`` is
+    their counterpart), so it is never available there.
+    """
+
+    name = "lid_closed"
+    household = False
+
+    def available(self, world: KitchenWorld) -> bool:
+        return False
+
+    def applies(self, world: KitchenWorld, subgoal: Subgoal) -> bool:
+        return False
+
+
+for _kind in (
+    ControllerGlitch(),
+    DoorClosed(),
+    ObjectMoved(),
+    GraspSlip(),
+    ObjectRemoved(),
+    LidClosed(),
+):
     FAILURES.register(_kind.name, _kind)

@@ -254,13 +254,13 @@ def object_model(kind: str) -> ObjectModel:
     raise ValueError(f"unknown object model {kind!r}")
 
 
-def cup_collision(n: int = 12) -> tuple[list, list, list, list]:
+def cup_collision(n: int = 10) -> tuple[list, list, list, list]:
     """``(shape types, half extents / radii, positions, orientations)`` of a cup's compound."""
     from workbench.sim._pybullet import p
 
     types, halves, pos, orn = [], [], [], []
     types.append(p.GEOM_BOX)
-    halves.append([CUP_R * 0.72, CUP_R * 0.72, CUP_BASE / 2])
+    halves.append([CUP_R * 0.74, CUP_R * 0.74, CUP_BASE / 2])
     pos.append([0, 0, -CUP_H / 2 + CUP_BASE / 2])
     orn.append([0, 0, 0, 1])
     seg = 2 * math.pi * (CUP_R - CUP_WALL / 2) / n
@@ -268,8 +268,8 @@ def cup_collision(n: int = 12) -> tuple[list, list, list, list]:
         a = 2 * math.pi * k / n
         rr = CUP_R - CUP_WALL / 2
         types.append(p.GEOM_BOX)
-        halves.append([CUP_WALL / 2, seg / 2 + 0.001, CUP_H / 2])
-        pos.append([rr * math.cos(a), rr * math.sin(a), 0.0])
+        halves.append([CUP_WALL / 2, seg / 2 + 0.001, (CUP_H - CUP_BASE) / 2 - 0.0005])
+        pos.append([rr * math.cos(a), rr * math.sin(a), CUP_BASE / 2 + 0.0005])
         orn.append([0, 0, math.sin(a / 2), math.cos(a / 2)])
     return types, halves, pos, orn
 

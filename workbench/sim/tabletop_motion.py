@@ -161,13 +161,13 @@ class Motion:
             self.settle_arm()
         return ok
 
-    def joints(self, q, speed: float = 1.6) -> None:
-        """Joint-space move (to the rest pose)."""
+    def joints(self, q, speed: float = 1.8, hook: StepHook | None = None) -> None:
+        """Joint-space move (transfers at a safe height, the rest pose)."""
         q = np.asarray(q, dtype=float)
         dist = float(np.max(np.abs(q - self.q_cmd)))
         n = max(1, math.ceil(dist / 0.05))
         qs = [self.q_cmd + (q - self.q_cmd) * (k / n) for k in range(1, n + 1)]
-        self.follow(qs, max(dist / speed, 0.1))
+        self.follow(qs, max(dist / speed, 0.1), hook)
         self.settle_arm()
 
     def _yaw_of(self, q) -> float:

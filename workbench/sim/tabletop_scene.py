@@ -99,6 +99,7 @@ class Arm:
         self.fingers = [names.index(n) for n in FINGER_JOINTS]
         self.tcp = names.index("tcp_joint")
         self.camera_link = names.index("wrist_camera_joint")
+        self.palm_link = names.index("palm_joint")
         self.finger_links = list(self.fingers)
         self.links = [i for i in range(self._n())]
         self.link_names = [client.getJointInfo(self.body, i)[12].decode() for i in range(self._n())]
@@ -223,7 +224,7 @@ class TabletopScene:
         c = self.client
         c.setGravity(0, 0, -9.81)
         c.setTimeStep(DT)
-        c.setPhysicsEngineParameter(numSolverIterations=30, deterministicOverlappingPairs=1)
+        c.setPhysicsEngineParameter(numSolverIterations=20, deterministicOverlappingPairs=1)
         self.table_z = spec.table.height
         self.body_instance: dict[int, str] = {}
         self.types: dict[str, str] = {TABLE_ID: "Table"}

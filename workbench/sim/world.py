@@ -485,4 +485,11 @@ class KitchenWorld:
         return out
 
 
+def _tabletop(spec: Any, *, width: int = 320, height: int = 240) -> World:
+    from workbench.sim.tabletop import build
+
+    return build(spec, width=width, height=height)
+
+
 SCENES.register("kitchen-v1", SceneEntry("kitchen-v1", KitchenWorld))
+SCENES.register("tabletop-ur5e-v1", SceneEntry("tabletop-ur5e-v1", _tabletop))

@@ -71,7 +71,9 @@ class WorkbenchApp:
         self._build()
         self._unsubscribe = live.subscribe(self._inbox.put)
         if live.geometry is not None:
-            self._inbox.put(_Replay("scene", live.scene, live.geometry))
+            item = _Replay("scene", live.scene, live.geometry)
+            item.failures = live.failures
+            self._inbox.put(item)
         if live.last_world is not None:
             self._inbox.put(live.last_world)
         self._inbox.put(_Replay("status", live.status, live.detail))
@@ -263,6 +265,7 @@ class _Replay:
 
     def __init__(self, kind: str, a: Any, b: Any) -> None:
         self.kind = "barrier" if kind == "barrier" else kind
+        self.failures: tuple[str, ...] = ()
         if kind == "scene":
             self.scene, self.geometry = a, b
         elif kind == "status":

@@ -154,5 +154,9 @@ class RunPanel:
             self.progress.value = 100.0 * e.start_index / max(1, self._steps_total)
         elif e.kind == "subgoal_finished" and e.success and self._steps_total:
             self.progress.value = min(100.0, 100.0 * (e.index + 1) / self._steps_total)
-        elif e.kind == "scene" and e.scene != self.scene.value and e.scene in self.scene.options:
-            self.scene.value = e.scene
+        elif e.kind == "scene":
+            if e.scene != self.scene.value and e.scene in self.scene.options:
+                self.scene.value = e.scene
+            if e.failures and tuple(self.failure.options) != tuple(e.failures):
+                self.failure.options = list(e.failures)
+                self.failure.value = e.failures[0]

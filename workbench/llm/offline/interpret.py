@@ -35,6 +35,7 @@ _LIVING_ROOM = lx.words("Sofa ArmChair Ottoman Television CoffeeTable RemoteCont
 _WITH_WORDS = ("with", "containing", "holding", "carrying")
 _PUSH_VERBS = lx.words("push pushing slide sliding shove nudge")
 _TWO_WORDS = lx.words("both two 2 pair another each all")
+_CUT_VERBS = lx.words("slice cut chop dice")
 
 
 @dataclass(frozen=True)
@@ -62,6 +63,9 @@ class TaskAnalysis:
     """Examine: the instruction literally asks to switch the lamp *off*."""
     push: bool = False
     """The object is to be pushed, not carried (the tabletop's Push action)."""
+    cut_in_container: bool = False
+    """Stack: the whole object is cut inside its container ("slice the apple in the pot"), so it
+    goes in whole and is sliced there; the pieces stay in the container."""
     mentions: tuple[Mention, ...] = ()
     """Every thing named in the instruction, grounded to the scene's types."""
     cues: tuple[str, ...] = field(default_factory=tuple)
@@ -103,6 +107,9 @@ class _Interpreter(Reading):
             return self._examine(lamps, examine_words)
         if any(c.verb in _PUSH_VERBS for c in self.clauses):
             return self._pushed()
+        cut_in = self._cut_in_container(slicing)
+        if cut_in is not None:
+            return self._stacked(cut_in[0], cut_in[1], slicing, cut_in=True)
         stack = self._stack(slicing)
         state = self._state()
         if stack and (stack[2] == "strong" or not state):
@@ -326,6 +333,41 @@ class _Interpreter(Reading):
                     return hit
         return None
 
+    def _cut_in_container(self, slicing: bool) -> tuple[Mention, Mention] | None:
+        """ "slice the apple in the pot", "put an apple in a pan ... and cut it": the whole
+        object is cut inside a movable container (not a piece put in after cutting)."""
+        if not slicing:
+            return None
+        ms = self.mentions
+        for i, m in enumerate(ms[1:], 1):
+            o = ms[i - 1]
+            if (
+                m.type not in af.MOVABLE_RECEPTACLES
+                or m.prep != "in"
+                or not self.is_object(o)
+                or o.type not in af.SLICEABLE
+                or o.prep is not None
+                or self.clause(o).index != self.clause(m).index
+            ):
+                continue
+            c = self.clause(m)
+            before = self.tokens[c.start : o.start]
+            if c.verb in before:
+                before.remove(c.verb)
+            if any(w in lx.SLICE_WORDS for w in before + self.tokens[o.end : o.end + 2]):
+                continue  # "a cut apple", "an apple slice": a piece, cut before
+            cut_here = c.kind == "state" and c.verb in _CUT_VERBS
+            cut_later = c.kind == "put" and any(
+                k.index > c.index and k.kind == "state" and k.verb in _CUT_VERBS
+                for k in self.clauses
+            )
+            if (cut_here or cut_later) and self._fits(o, m):
+                self.cues.append(
+                    f"the {o.phrase} is cut {m.prep_word} the {m.phrase}: it goes in whole"
+                )
+                return o, m
+        return None
+
     knife_in = ""
     """Set when the container is said to carry the knife too ("a pot with a knife and a slice")."""
     container = ""
@@ -478,7 +520,7 @@ class _Interpreter(Reading):
         self.container = self.g.ground(fit)
         return True
 
-    def _stacked(self, o: Mention, m: Mention, slicing: bool) -> TaskAnalysis:
+    def _stacked(self, o: Mention, m: Mention, slicing: bool, cut_in: bool = False) -> TaskAnalysis:
         def places_after(k: int) -> list[Mention]:
             return [
                 r
@@ -502,7 +544,8 @@ class _Interpreter(Reading):
             parent_target=parent,
             mrecep_target=self.container or m.type,
             knife=self.knife_type() if sliced else "",
-            knife_place=(self.knife_in or self.knife_place()) if sliced else "",
+            knife_place=(self.knife_in or self.knife_place()) if sliced and not cut_in else "",
+            cut_in_container=cut_in and sliced,
         )
 
 

@@ -61,7 +61,17 @@ _add("KeyChain", "key chain", "keychain", "key", "keys", "set of keys", "key rin
 _add("Knife ButterKnife", "knife", "kitchen knife", "bread knife", "large knife", "sharp knife")
 _add("Ladle", "ladle", "laddle", "soup ladle", "scoop", "ice cream scoop", "serving spoon")
 _add("Laptop", "laptop", "lap top", "computer", "notebook computer", "laptop computer")
-_add("Lettuce", "lettuce", "cabbage", "head of lettuce", "lettuce head", "salad")
+_add(
+    "Lettuce",
+    "lettuce",
+    "cabbage",
+    "head of lettuce",
+    "lettuce head",
+    "salad",
+    "green vegetable",
+    "leafy vegetable",
+    "leafy green",
+)
 _add("Mug", "mug", "coffee mug", "coffee cup", "tea cup", "teacup")
 _add("Newspaper", "newspaper", "paper", "news paper", "newsletter", "magazine")
 _add("Pan", "pan", "frying pan", "skillet", "sauce pan", "saucepan", "fry pan")

@@ -4,7 +4,8 @@ The skeletons are ``DOMAIN.md`` §3: heat in the microwave (open, put, close, on
 take, close), cool in the fridge (open, put, close, open, take, close), clean in the sink basin
 (put, faucet on, faucet off, take), slice with a knife (take the knife, slice, put the knife
 down, take a slice), examine under a lamp (take, lamp on), stack (object into the container,
-container onto the place), pick two (the place routine twice). Openable destinations are
+container onto the place; an object cut inside its container goes in whole and is sliced
+there), pick two (the place routine twice). Openable destinations are
 opened before and closed after the put, as the expert does.
 """
 
@@ -133,6 +134,16 @@ def build_plan(
             return [Subgoal(action="ToggleOn", object=a.toggle_target)]
         return []
     obj = a.target
+    if a.task_type == "Stack" and a.mrecep_target and a.cut_in_container:
+        m, whole = a.mrecep_target, a.object_target
+        return [
+            Subgoal(action="Pickup", object=m),
+            *put(m, a.parent_target or g.best("CounterTop", "DiningTable")),
+            Subgoal(action="Pickup", object=whole),
+            Subgoal(action="Put", object=whole, receptacle=m),
+            Subgoal(action="Pickup", object=a.knife or g.best(*af.KNIVES)),
+            Subgoal(action="Slice", object=whole),
+        ]
     steps: list[Subgoal] = (
         slice_first(a, g, knife_habit)
         if a.object_sliced

@@ -159,6 +159,9 @@ class OfflineReasoner(ChatModel):
 
     def answer(self, request: ChatRequest) -> str:
         """The full answer text for ``request`` (no streaming)."""
+        tabletop = _tabletop_answer(request)
+        if tabletop is not None:
+            return tabletop
         handler = self._answers.get(request.template)
         if handler is None:
             fallback = _PURPOSE_DEFAULT.get(request.purpose)
@@ -244,6 +247,21 @@ class OfflineReasoner(ChatModel):
             str(inp.get("completed", "")),
         )
         return render_plan(steps) if steps else "No steps remain: the task is complete."
+
+
+def _tabletop_answer(request: ChatRequest) -> str | None:
+    """The UR5e tabletop's answer (:mod:`workbench.llm.offline.tabletop`), if it is one."""
+    from workbench.llm.offline import tabletop
+
+    dets = detections(request)
+    if not tabletop.handles(request.inputs, dets):
+        return None
+    name = request.template
+    if name not in TEMPLATES:
+        name = _PURPOSE_DEFAULT.get(request.purpose, "")
+        if name == "tp":
+            name = "tp" if "qa" in request.inputs else "tp_nostd"
+    return tabletop.answer(name, request.inputs, dets)
 
 
 def _actions(inputs: dict[str, Any]) -> list[str] | None:

@@ -58,6 +58,14 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
     """The sub-tasks in order, as imperative phrases with the scene's type names."""
     t = a.target
     out: list[str] = []
+    if a.task_type == "Stack" and a.cut_in_container:
+        m, r, whole = a.mrecep_target, a.parent_target, a.object_target
+        return [
+            f"put the {m} {prep(r)} the {r}",
+            f"put the whole {whole} in the {m}",
+            f"pick up the {a.knife or g.best(*af.KNIVES)} and slice the {whole} in the {m}, "
+            f"so the pieces stay in it",
+        ]
     if a.object_sliced:
         rest = knife_rest(a, g, habit)
         out.append(

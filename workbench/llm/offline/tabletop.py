@@ -1,0 +1,437 @@
+"""The offline reasoner's answers on the UR5e tabletop: self-QA, plans, validity, feedback.
+
+The same prompt templates as in the household, answered from the same inputs a real model gets:
+the instruction and the scene's vocabulary for the Socratic Task Decomposer and the Task Planner,
+the failed subgoal, what the robot believes it holds and the frame's detections for the validity
+and feedback calls, the feedback text for re-planning. :func:`handles` tells a tabletop request
+from a household one by its vocabulary (the ``Push`` action, the colour-named types).
+
+The self-QA ends with the whole sequence in plain words ("open RedBox; move RedBlock into
+RedBox; ..."); the Task Planner reads its plan from that answer, so the plan follows the
+conversation (an edited answer changes the plan), and falls back on its own reading of the
+instruction (:mod:`workbench.llm.offline.tabletop_language`) where the conversation is silent.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from workbench.core.types import Detection, Subgoal
+from workbench.llm.offline.canonical import parse_call, render_plan
+from workbench.llm.offline.replan import revise
+from workbench.llm.offline.tabletop_language import (
+    COLOUR_ORDER,
+    Op,
+    Reading,
+    is_container,
+    plan_ops,
+    read_instruction,
+)
+from workbench.llm.offline.vision import Seen, validity_text
+
+TABLETOP_TYPES: frozenset[str] = frozenset(
+    {f"{c}{k}" for c in COLOUR_ORDER for k in ("Block", "Cup")}
+    | {f"{c}Box" for c in COLOUR_ORDER}
+    | {"Ball", "Plate", "Drawer", "Table"}
+)
+_COLOURED = frozenset(t for t in TABLETOP_TYPES if t.startswith(COLOUR_ORDER))
+_NOTHING = ("", "nothing", "none", "(nothing)", "empty", "(none)")
+
+
+def handles(inputs: dict[str, Any], dets: list[Detection]) -> bool:
+    """Whether a request is about the tabletop (its vocabulary, its subgoal or its frame)."""
+    actions = str(inputs.get("actions", "") or "")
+    if re.search(r"\bPush\b", actions):
+        return True
+    objects = set(re.split(r"[,\s]+", str(inputs.get("objects", "") or "")))
+    if objects & _COLOURED:
+        return True
+    sg = parse_call(str(inputs.get("subgoal", "") or ""))
+    if sg is not None and (sg.object in _COLOURED or sg.action == "Push"):
+        return True
+    return any(d.type in _COLOURED for d in dets)
+
+
+def _types(inputs: dict[str, Any]) -> list[str]:
+    raw = str(inputs.get("objects", "") or "")
+    types = [t.strip() for t in re.split(r"[,\n]", raw) if t.strip() and not t.strip().startswith("(")]
+    return types or sorted(TABLETOP_TYPES)
+
+
+def _join(items: list[str]) -> str:
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " and " + items[-1]
+
+
+def _prep(target: str) -> str:
+    return "into" if is_container(target) or target.endswith("Cup") else "onto"
+
+
+def _phrase(op: Op) -> str:
+    if op.kind == "place":
+        return f"move {op.obj} {_prep(op.target or '')} {op.target}"
+    if op.kind == "push":
+        return f"push {op.obj} against {op.target}" if op.target else f"push {op.obj} forward"
+    if op.kind == "pickup":
+        return f"pick up {op.obj}"
+    return f"{op.kind} {op.obj}"
+
+
+def _sequence(ops: list[Op]) -> list[str]:
+    """The plan in words, with the opening a Put needs made explicit."""
+    out: list[str] = []
+    opened: set[str] = set()
+    for op in ops:
+        if op.kind == "place" and op.target and is_container(op.target) and op.target not in opened:
+            out.append(f"open {op.target}")
+            opened.add(op.target)
+        if op.kind == "open":
+            if op.obj in opened:
+                continue
+            opened.add(op.obj)
+        if op.kind == "close":
+            opened.discard(op.obj)
+        out.append(_phrase(op))
+    return out
+
+
+def _final_places(ops: list[Op]) -> list[str]:
+    where: dict[str, str] = {}
+    for op in ops:
+        if op.kind == "place" and op.target:
+            where[op.obj] = op.target
+    return [f"{o} {'in' if _prep(t) == 'into' else 'on'} {t}" for o, t in where.items()]
+
+
+def write_std(reading: Reading) -> str:
+    """Numbered self-questions and answers about the instruction."""
+    ops = reading.ops
+    pairs: list[tuple[str, str]] = []
+    if not ops:
+        pairs.append(
+            (
+                "What does the instruction ask the robot to do?",
+                "It names nothing on this table that the robot can act on.",
+            )
+        )
+        pairs.extend(("Is anything left unclear?", n) for n in reading.notes)
+        return _render(pairs)
+    clauses = reading.clauses
+    subtasks = [f"({k}) {c}" for k, c in enumerate(clauses, 1)] if len(clauses) > 1 else clauses
+    pairs.append(("What are the sub-tasks of the instruction?", "; ".join(subtasks) + "."))
+    pairs.append(
+        (
+            "In which order must the sub-tasks happen?",
+            "In the order the instruction gives them"
+            + (", one after the other." if len(clauses) > 1 else "."),
+        )
+    )
+    finals = _final_places(ops)
+    if finals:
+        pairs.append(("Where must each object end up?", "; ".join(finals) + "."))
+    needs_open = []
+    for op in ops:
+        if op.kind == "place" and op.target and is_container(op.target):
+            if op.target not in needs_open:
+                needs_open.append(op.target)
+    closes = [op.obj for op in ops if op.kind == "close"]
+    opens = [op.obj for op in ops if op.kind == "open" and op.explicit]
+    if needs_open or closes or opens:
+        parts = []
+        if needs_open:
+            parts.append(
+                f"{_join(needs_open)} must be open before anything goes in, and opening needs an "
+                "empty gripper, so each is opened before the object is picked up"
+            )
+        if opens:
+            parts.append(f"the instruction asks to open {_join(opens)}")
+        if closes:
+            parts.append(f"{_join(closes)} must be closed afterwards")
+        pairs.append(("Which boxes or drawers must be opened or closed?", "; ".join(parts) + "."))
+    for stack in reading.stacks:
+        pairs.append(
+            (
+                "What is the stacking order?",
+                f"From the bottom up: {', '.join(stack)}. Each one goes on top of the one before; "
+                "the colour order is red, blue, green, yellow.",
+            )
+        )
+    pushes = [op for op in ops if op.kind == "push"]
+    if pushes:
+        pairs.append(
+            (
+                "What has to be pushed, and where to?",
+                "; ".join(
+                    f"the {op.obj} slides against the {op.target}"
+                    if op.target
+                    else f"the {op.obj} slides forward"
+                    for op in pushes
+                )
+                + ".",
+            )
+        )
+    for note in reading.notes:
+        pairs.append(("Is anything asked for that cannot be done?", note))
+    pairs.append(("What is the whole sequence, step by step?", "; ".join(_sequence(ops)) + "."))
+    return _render(pairs)
+
+
+def write_cot(reading: Reading) -> str:
+    if not reading.ops:
+        return "Let's think step by step. The instruction names nothing on this table I can act on."
+    lines = ["Let's think step by step."]
+    for k, c in enumerate(reading.clauses, 1):
+        lines.append(f"Part {k} of the instruction: {c}.")
+    for stack in reading.stacks:
+        lines.append(f"The stack goes from the bottom up: {', '.join(stack)}.")
+    lines.extend(reading.notes)
+    lines.append("Boxes and the drawer must be opened, with an empty gripper, before a Put into them.")
+    lines.append("So the steps are: " + "; ".join(_sequence(reading.ops)) + ".")
+    return "\n".join(lines)
+
+
+def _render(pairs: list[tuple[str, str]]) -> str:
+    return "\n".join(f"Q{k}: {q}\nA{k}: {a}" for k, (q, a) in enumerate(pairs, 1))
+
+
+_STEP_PATTERNS = (
+    (re.compile(r"\b(open|close)\s+(?:the\s+)?([A-Z][A-Za-z]+)"), "openclose"),
+    (
+        re.compile(
+            r"\b(?:move|put|place)\s+(?:the\s+)?([A-Z][A-Za-z]+)\s+(?:into|onto|in|on|on top of)\s+(?:the\s+)?([A-Z][A-Za-z]+)"
+        ),
+        "place",
+    ),
+    (
+        re.compile(
+            r"\bpush\s+(?:the\s+)?([A-Z][A-Za-z]+)\s+(?:against|towards|toward|to)\s+(?:the\s+)?([A-Z][A-Za-z]+)"
+        ),
+        "push",
+    ),
+    (re.compile(r"\bpush\s+(?:the\s+)?([A-Z][A-Za-z]+)\s+forward"), "push1"),
+    (re.compile(r"\bpick\s+up\s+(?:the\s+)?([A-Z][A-Za-z]+)"), "pickup"),
+)
+
+
+def read_sequence(text: str, types: list[str]) -> list[Op] | None:
+    """Ops from the self-QA's (or chain of thought's) step-by-step answer, if it has one."""
+    m = re.search(
+        r"(?:whole sequence, step by step\?\s*\nA\d+:|steps are:)\s*(.+)", text or "", re.I
+    )
+    if not m:
+        return None
+    vocab = set(types)
+    found: list[tuple[int, Op]] = []
+    for rx, kind in _STEP_PATTERNS:
+        for hit in rx.finditer(m.group(1)):
+            g = hit.groups()
+            if any(x not in vocab for x in g if x and x[:1].isupper()):
+                continue
+            if kind == "openclose":
+                op = Op(g[0].lower(), g[1])
+            elif kind == "place":
+                op = Op("place", g[0], g[1])
+            elif kind == "push":
+                op = Op("push", g[0], g[1])
+            elif kind == "push1":
+                op = Op("push", g[0], None)
+            else:
+                op = Op("pickup", g[0])
+            found.append((hit.start(), op))
+    found.sort(key=lambda x: x[0])
+    return [op for _, op in found] or None
+
+
+# ----------------------------------------------------------------------------- answers
+
+
+def answer_std(inputs: dict[str, Any]) -> str:
+    return write_std(read_instruction(str(inputs.get("instruction", "")), _types(inputs)))
+
+
+def answer_cot(inputs: dict[str, Any]) -> str:
+    return write_cot(read_instruction(str(inputs.get("instruction", "")), _types(inputs)))
+
+
+def answer_tp(inputs: dict[str, Any], use_qa: bool) -> str:
+    types = _types(inputs)
+    ops = read_sequence(str(inputs.get("qa", "") or ""), types) if use_qa else None
+    if ops is None:
+        ops = read_instruction(str(inputs.get("instruction", "")), types).ops
+    steps = plan_ops(ops)
+    if not steps:
+        return "I cannot make a plan: the instruction names nothing on this table I can act on."
+    return render_plan(steps)
+
+
+def answer_replan(inputs: dict[str, Any]) -> str:
+    steps = revise(
+        str(inputs.get("plan", "")),
+        str(inputs.get("failed_index", "1")),
+        str(inputs.get("feedback", "")),
+        str(inputs.get("observed", "")),
+        str(inputs.get("subgoal", "")),
+        str(inputs.get("completed", "")),
+    )
+    return render_plan(steps) if steps else "No steps remain: the task is complete."
+
+
+# ----------------------------------------------------------------------------- vision
+
+
+def _a(word: str) -> str:
+    return f"an {word}" if word[:1].lower() in "aeiou" else f"a {word}"
+
+
+def _attr(dets: list[Detection], name: str) -> bool | None:
+    vals = [d.attributes[name] for d in dets if name in d.attributes]
+    return any(vals) if vals else None
+
+
+def _closed_containers(seen: dict[str, list[Detection]], obj: str) -> list[str]:
+    """Closed boxes and the drawer in view, the same-coloured box first."""
+    closed = [t for t in seen if is_container(t) and _attr(seen[t], "open") is False]
+    colour = next((c for c in COLOUR_ORDER if obj.startswith(c)), "")
+    return sorted(closed, key=lambda t: (not (colour and t.startswith(colour)), t == "Drawer", t))
+
+
+def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
+    """Judge a failed tabletop subgoal against what the overview frame shows."""
+    sg = parse_call(subgoal_text or "")
+    if sg is None:
+        return Seen(None, subgoal_text, False, False, f"I cannot read the step {subgoal_text!r}.", "unreadable")
+    seen: dict[str, list[Detection]] = {}
+    for d in dets:
+        seen.setdefault(d.type, []).append(d)
+    held_seen = sorted({d.type for d in dets if d.attributes.get("held")})
+    believed = "" if (held_text or "").strip().lower() in _NOTHING else held_text.strip()
+    holding = held_seen if (held_seen or dets) else ([believed] if believed else [])
+    base = {"held": holding, "surface": "Table"}
+    o, act = sg.object, sg.action
+    if act == "Put":
+        r = sg.receptacle or ""
+        if r not in seen:
+            closed = _closed_containers(seen, r)
+            if closed and not is_container(r):
+                return Seen(sg, r, False, False, f"No {r} is visible, but the {closed[0]} is closed; the {r} may be inside.", "hidden", container=closed[0], **base)
+            return Seen(sg, r, False, False, f"I cannot see {_a(r)} on the table.", "not_visible", **base)
+        if o not in holding:
+            if holding:
+                return Seen(sg, r, True, False, f"The gripper holds the {holding[0]}, not the {o}.", "wrong_held", **base)
+            where = " It lies on the table." if o in seen else ""
+            return Seen(sg, r, True, False, f"Nothing is in the gripper; the {o} is not held.{where}", "dropped", **{**base, "held": []})
+        if is_container(r) and _attr(seen[r], "open") is False:
+            what = "drawer" if r == "Drawer" else "lid"
+            return Seen(sg, r, True, False, f"The {r}'s {what} is closed, so nothing can go in.", "closed", **base)
+        return Seen(sg, r, True, True, f"The {o} is in the gripper and the {r} is visible and ready.", **base)
+    if o not in seen and not (act == "Pickup" and o in holding):
+        closed = _closed_containers(seen, o)
+        if closed and act in ("Pickup", "Push"):
+            return Seen(sg, o, False, False, f"No {o} is visible, but the {closed[0]} is closed; the {o} may be inside.", "hidden", container=closed[0], **base)
+        return Seen(sg, o, False, False, f"I cannot see {_a(o)} on the table.", "not_visible", **base)
+    if act == "Pickup":
+        if o in holding:
+            return Seen(sg, o, True, False, f"The gripper already holds the {o}.", "already_held", **base)
+        if holding:
+            return Seen(sg, o, True, False, f"The gripper is full: it holds the {holding[0]}.", "hands_full", **base)
+        if o in ("Table", "Plate", "Drawer") or o.endswith("Box"):
+            return Seen(sg, o, True, False, f"The {o} is fixed to the table and cannot be picked up.", "not_pickupable", **base)
+        return Seen(sg, o, True, True, f"The {o} is visible and the gripper is empty.", **base)
+    if act in ("Open", "Close"):
+        want = act == "Open"
+        if _attr(seen[o], "open") is want:
+            return Seen(sg, o, True, False, f"The {o} is already {'open' if want else 'closed'}.", "already_open" if want else "already_closed", **base)
+        if holding:
+            return Seen(sg, o, True, False, f"The gripper holds the {holding[0]}; opening and closing need it empty.", "hands_full", **base)
+        return Seen(sg, o, True, True, f"The {o} is visible and {'closed' if want else 'open'}.", **base)
+    if act == "Push":
+        if holding:
+            return Seen(sg, o, True, False, f"The gripper holds the {holding[0]}; pushing needs it empty.", "hands_full", **base)
+        r = sg.receptacle
+        if r and r not in seen:
+            return Seen(sg, r, False, False, f"I cannot see {_a(r)} to push the {o} against.", "not_visible", **base)
+        return Seen(sg, o, True, True, f"The {o} is visible on the table and the gripper is empty.", **base)
+    return Seen(sg, o, True, True, f"The {o} is visible.", **base)
+
+
+def feedback_text(seen: Seen) -> str:
+    sg = seen.subgoal
+    if sg is None:
+        return (
+            "Q1: What went wrong?\nA1: The failed step could not be read.\n"
+            "Q2: What should the robot do instead?\nA2: Keep the plan."
+        )
+    s, o, p = str(sg), sg.object, seen.problem
+    if p == "hidden" and sg.action == "Put":
+        c, r = seen.container, seen.target
+        what = f"The {r} is not in view; the closed {c} may hold it."
+        todo = f"Insert Put({o}, Table), Open({c}), Pickup({o}) before {s}. Set the {o} down, open the {c}, then pick the {o} up again."
+    elif p == "hidden":
+        c = seen.container
+        what = f"The {o} is not in view; the closed {c} may hold it."
+        todo = f"Insert Open({c}) before {s}. Open the {c} first, then try again."
+    elif p == "closed":
+        r = seen.target
+        what = f"The {r} is closed, so the {o} cannot go in, and opening it needs an empty gripper."
+        todo = f"Insert Put({o}, Table), Open({r}), Pickup({o}) before {s}. Set the {o} down, open the {r}, pick the {o} up again."
+    elif p == "dropped":
+        what = f"The {o} slipped out of the gripper; it is not held any more."
+        todo = f"Insert Pickup({o}) before {s}."
+    elif p == "wrong_held":
+        h = seen.held[0]
+        what = f"The gripper holds the {h}, not the {o}."
+        todo = f"Insert Put({h}, Table) before {s}. Insert Pickup({o}) before {s}."
+    elif p == "hands_full" and sg.action in ("Open", "Close", "Push"):
+        h = seen.held[0]
+        what = f"The gripper holds the {h}; {sg.action} needs it empty."
+        todo = f"Insert Put({h}, Table) before {s}. Insert Pickup({h}) after {s}."
+    elif p == "hands_full":
+        h = seen.held[0]
+        what = f"The gripper already holds the {h}, and it holds one thing at a time."
+        todo = f"Insert Put({h}, Table) before {s}."
+    elif p in ("already_open", "already_closed", "already_held"):
+        state = p.removeprefix("already_").replace("held", "in the gripper")
+        what = f"The {o} is already {state}, so {s} has nothing to do."
+        todo = f"Skip {s}."
+    elif p == "not_pickupable":
+        what = f"The {o} is fixed to the table."
+        todo = f"Skip {s}."
+    elif p == "not_visible":
+        what = f"No {seen.target} is in view, and nothing in view could hide one."
+        todo = f"Retry {s}."
+    else:
+        what = f"Everything {s} needs is in view; the arm probably missed."
+        todo = f"Retry {s}."
+    return f"Q1: What went wrong?\nA1: {what}\nQ2: What should the robot do instead?\nA2: {todo}"
+
+
+def answer_validity(inputs: dict[str, Any], dets: list[Detection]) -> str:
+    return validity_text(look(str(inputs.get("subgoal", "")), str(inputs.get("held", "")), dets))
+
+
+def answer_feedback(inputs: dict[str, Any], dets: list[Detection]) -> str:
+    return feedback_text(look(str(inputs.get("subgoal", "")), str(inputs.get("held", "")), dets))
+
+
+def answer(template: str, inputs: dict[str, Any], dets: list[Detection]) -> str | None:
+    """The answer for one of the known templates (``None`` for another template)."""
+    if template == "std":
+        return answer_std(inputs)
+    if template == "cot":
+        return answer_cot(inputs)
+    if template == "tp":
+        return answer_tp(inputs, use_qa=True)
+    if template == "tp_nostd":
+        return answer_tp(inputs, use_qa=False)
+    if template == "validity":
+        return answer_validity(inputs, dets)
+    if template == "feedback":
+        return answer_feedback(inputs, dets)
+    if template == "replan":
+        return answer_replan(inputs)
+    return None
+
+
+__all__ = ["TABLETOP_TYPES", "answer", "handles", "look", "read_sequence", "write_std"]

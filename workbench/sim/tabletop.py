@@ -1,0 +1,302 @@
+"""``TabletopWorld``: the UR5e tabletop behind the core :class:`~workbench.core.world.World` protocol.
+
+Mental model: the world is *built once* from ``scenes/tabletop-ur5e-v1.yaml`` (the table, the
+UR5e from a URDF generated into a cache directory, three lidded boxes, a drawer unit, a plate,
+four blocks, four cups and a ball, in one private ``DIRECT`` client) and *reset by seed*: the
+seed draws the layout and whether each lid and the drawer start open; the same seed gives the
+same scene and a byte-identical first frame. ``execute`` runs one subgoal as a motion of the real
+arm (:mod:`workbench.sim.tabletop_control`), ``observe`` renders the overview camera (or the
+wrist camera) and derives detections from its pixels, ``snapshot``/``restore`` are exact.
+
+Use::
+
+    world = load_world("tabletop-ur5e-v1", seed=3)
+    world.execute(Subgoal(action="Pickup", object="RedBlock"))
+    world.execute(Subgoal(action="Put", object="RedBlock", receptacle="RedBox"))
+
+Goal conditions are explicit dicts (see :mod:`workbench.sim.goals`), plus ``near``: the object's
+footprint within 3 cm of an instance of that type (what Push achieves).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import weakref
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from workbench.core.errors import ConfigError
+from workbench.core.types import (
+    TABLETOP_ACTIONS,
+    Goal,
+    GoalReport,
+    ObjectState,
+    Observation,
+    Outcome,
+    Subgoal,
+    Vocabulary,
+)
+from workbench.core.world import MotionCallback
+from workbench.sim.goals import View, evaluate_goal
+from workbench.sim.state import ArmedFailure, FurnState, ObjState
+from workbench.sim.tabletop_camera import TabletopCameras
+from workbench.sim.tabletop_control import NEAR, TabletopController, TabletopState
+from workbench.sim.tabletop_layout import gap, place_all
+from workbench.sim.tabletop_motion import Motion
+from workbench.sim.tabletop_robot import FINGER_TRAVEL
+from workbench.sim.tabletop_scene import TABLE_ID, TabletopScene
+from workbench.sim.tabletop_schema import TabletopSceneSpec
+
+SETTLE_S = 0.25
+
+
+@dataclass
+class TabletopSnapshot:
+    """An exact world state; only valid for the world that made it."""
+
+    world_id: int
+    state_id: int
+    state: TabletopState
+
+
+def _remove_state(client_ref: weakref.ref, state_id: int) -> None:
+    client = client_ref()
+    if client is None:
+        return
+    with contextlib.suppress(Exception):
+        client.removeState(state_id)
+
+
+class TabletopWorld:
+    """A UR5e tabletop world built from a tabletop scene spec (see the module docstring)."""
+
+    def __init__(self, spec: TabletopSceneSpec, *, width: int = 320, height: int = 240) -> None:
+        if width < 16 or height < 16:
+            raise ConfigError(f"frame size {width}x{height} is too small (at least 16x16)")
+        self.scene_id = spec.id
+        self.spec = spec
+        self.scene = TabletopScene(spec)
+        self.cameras = TabletopCameras(self.scene, width, height)
+        self.controller = TabletopController(self.scene, self.cameras)
+        self._closed = False
+
+    # ------------------------------------------------------------------ protocol
+    @property
+    def state(self) -> TabletopState:
+        return self.controller.state
+
+    @property
+    def seed(self) -> int:
+        return self.state.seed
+
+    @property
+    def width(self) -> int:
+        return self.cameras.width
+
+    @property
+    def height(self) -> int:
+        return self.cameras.height
+
+    def vocabulary(self) -> Vocabulary:
+        sc = self.scene
+        present = sorted(set(sc.types.values()))
+        openable = sorted(sc.pieces[p].type for p in sc.pieces if sc.pieces[p].openable)
+        pickup = sorted({o.type for o in sc.objects.values()})
+        receptacles = sorted(
+            {sc.pieces[p].type for p in sc.pieces}
+            | {"Table"}
+            | {o.type for o in sc.objects.values() if o.model.kind in ("cup", "block")}
+        )
+        return Vocabulary(
+            scene=self.scene_id,
+            actions=list(TABLETOP_ACTIONS),
+            object_types=present,
+            receptacle_types=receptacles,
+            openable_types=openable,
+            pickupable_types=pickup,
+            rules=self.spec.rules_text(),
+        )
+
+    def reset(self, seed: int) -> None:
+        """Re-initialise by seed: layout, lids and drawer open or closed, arm at rest."""
+        sc, ctl = self.scene, self.controller
+        Motion(sc, self.state, None, None).release()
+        sc.client.restoreState(sc.pristine)
+        rng = np.random.default_rng(int(seed))
+        place_all(sc, rng)
+        st = TabletopState(seed=int(seed))
+        p_open = self.spec.randomisation.open_probability
+        for ps in self.spec.furniture:
+            pid = ps.id or ""
+            piece = sc.pieces[pid]
+            is_open = bool(piece.openable and rng.random() < p_open)
+            st.furniture[pid] = FurnState(open=is_open)
+            sc.set_joint(pid, piece.model.model.open_position if is_open else 0.0)
+        for oid, o in sc.objects.items():
+            st.objects[oid] = ObjState(oid, o.type, active=True, parent=TABLE_ID)
+        ctl.state = st
+        sc.arm.set_joints(ctl.q_rest, FINGER_TRAVEL)
+        mo = Motion(sc, st, None, None)
+        mo.wait(SETTLE_S)
+        ctl.resolve_parents()
+        st.touched.clear()
+        st.clock = 0.0
+
+    def observe(self, camera: str = "overview") -> Observation:
+        """The overview frame (the planner's view) or the ``wrist`` frame, with detections."""
+        rgb, seg = self.cameras.render(camera)
+        st = self.state
+        dets = self.cameras.detections(
+            rgb, seg, {pid: f.open for pid, f in st.furniture.items()}, st.held
+        )
+        return Observation(step=st.step, rgb=rgb.copy(), detections=dets, camera=camera)
+
+    def execute(self, subgoal: Subgoal, on_motion: MotionCallback | None = None) -> Outcome:
+        from workbench.sim.tabletop_failures import TABLETOP_FAILURES, rng_for
+
+        st = self.state
+        step = st.step
+        outcome: Outcome | None = None
+        for armed in list(st.armed):
+            if armed.at_step is not None and step < armed.at_step:
+                continue
+            kind = TABLETOP_FAILURES.get(armed.kind)
+            if not kind.applies(self, subgoal):
+                continue
+            hooks = kind.hooks(self, rng_for(self.seed, armed.kind, step))
+            outcome = self.controller.execute(subgoal, on_motion, hooks)
+            if hooks.detail is not None:
+                self._disarm(armed)
+                from workbench.core.types import InjectedFailure
+
+                injected = InjectedFailure(kind=armed.kind, step=step, detail=hooks.detail)
+                outcome = outcome.model_copy(update={"injected": injected})
+            break
+        if outcome is None:
+            outcome = self.controller.execute(subgoal, on_motion)
+        self.state.step = step + 1
+        return outcome
+
+    def _disarm(self, armed: ArmedFailure) -> None:
+        for k, a in enumerate(self.state.armed):
+            if a.kind == armed.kind and a.at_step == armed.at_step:
+                del self.state.armed[k]
+                return
+
+    def arm_failure(self, kind: str, at_step: int | None = None) -> None:
+        """Arm a registered failure kind that this scene implements."""
+        from workbench.sim.failures import FAILURES
+        from workbench.sim.tabletop_failures import TABLETOP_FAILURES
+
+        FAILURES.get(kind)
+        if kind not in TABLETOP_FAILURES:
+            raise ConfigError(f"failure kind {kind!r} does not apply to scene {self.scene_id!r}")
+        if at_step is not None and at_step < 0:
+            raise ConfigError(f"at_step must be >= 0, got {at_step}")
+        self.state.armed.append(ArmedFailure(kind, at_step))
+
+    def armed_failures(self) -> list[tuple[str, int | None]]:
+        return [(a.kind, a.at_step) for a in self.state.armed]
+
+    def failure_kinds(self) -> list[str]:
+        from workbench.sim.failures import FAILURES
+        from workbench.sim.tabletop_failures import TABLETOP_FAILURES
+
+        return [k for k in FAILURES.keys() if k in TABLETOP_FAILURES]
+
+    def object_states(self, touched_only: bool = False) -> list[ObjectState]:
+        st, sc = self.state, self.scene
+        out = []
+        for pid in sorted(sc.pieces):
+            if touched_only and pid not in st.touched:
+                continue
+            piece = sc.pieces[pid]
+            out.append(
+                ObjectState(
+                    id=pid, type=piece.type, open=st.furniture[pid].open if piece.openable else None
+                )
+            )
+        for oid in sorted(st.objects):
+            o = st.objects[oid]
+            if touched_only and oid not in st.touched:
+                continue
+            out.append(
+                ObjectState(
+                    id=oid,
+                    type=o.type,
+                    parent=sc.types.get(o.parent) if o.parent else None,
+                    held=o.held,
+                )
+            )
+        return out
+
+    def evaluate(self, goal: Goal) -> GoalReport:
+        state = self.state.copy()
+        for o in state.objects.values():
+            if o.region == "top":
+                o.parent = None
+        view = View(state, dict(self.scene.types), {})
+        conds: list[tuple[str, bool]] = []
+        for c in goal.conditions:
+            if "near" in c:
+                conds.append(self._near(c))
+            else:
+                plain = Goal(task_type="tabletop", object_target="", conditions=[c])
+                conds.extend(evaluate_goal(view, plain).conditions)
+        if not goal.conditions:
+            raise ConfigError("a tabletop goal needs explicit conditions")
+        return GoalReport(conditions=conds)
+
+    def _near(self, c: dict[str, Any]) -> tuple[str, bool]:
+        unknown = set(c) - {"object", "near"}
+        if unknown:
+            raise ConfigError(f"bad goal condition {c!r}: 'near' goes with 'object' only")
+        ctl = self.controller
+        objs = ctl.instances(str(c["object"]))
+        others = ctl.instances(str(c["near"]))
+        ok = any(
+            gap(ctl.footprint(o), ctl.footprint(t)) <= NEAR
+            for o in objs
+            for t in others
+            if o != t and not self.state.objects[o].held
+        )
+        return (f"{c['object']} against {c['near']}", ok)
+
+    def snapshot(self) -> TabletopSnapshot:
+        state_id = self.scene.client.saveState()
+        snap = TabletopSnapshot(id(self), state_id, self.state.copy())
+        weakref.finalize(snap, _remove_state, weakref.ref(self.scene.client), state_id)
+        return snap
+
+    def restore(self, snap: Any) -> None:
+        if not isinstance(snap, TabletopSnapshot) or snap.world_id != id(self):
+            raise ConfigError("this snapshot was not made by this world")
+        sc = self.scene
+        mo = Motion(sc, self.state, None, None)
+        mo.release()
+        sc.client.restoreState(snap.state_id)
+        st = snap.state.copy()
+        st.constraint = None
+        self.controller.state = st
+        mo = Motion(sc, st, None, None)
+        if st.held is not None and st.grasp is not None:
+            mo.constrain(sc.objects[st.held].body, st.grasp[0], st.grasp[1])
+        mo.hold()
+        for pid in sc.pieces:
+            sc.hold_joint(pid, sc.joint_position(pid))
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self.scene.close()
+
+
+def build(spec: Any, *, width: int = 320, height: int = 240) -> TabletopWorld:
+    if not isinstance(spec, TabletopSceneSpec):
+        raise ConfigError(f"scene {getattr(spec, 'id', '?')!r} is not a tabletop scene file")
+    return TabletopWorld(spec, width=width, height=height)
+
+
+__all__ = ["TabletopSnapshot", "TabletopWorld", "build"]
