@@ -24,6 +24,9 @@ class Task:
     goal: Goal
     seed: int
     scene: str
+    expert: tuple = ()
+    """The expert subgoal sequence as ``(action, object, receptacle or None)`` triples, where the
+    suite has one (it gives the report its Subgoal ACC)."""
 
 
 def natural(type_name: str) -> str:
@@ -335,6 +338,15 @@ def kitchen_suite(scene: str = "kitchen-v1") -> list[Task]:
 
 SUITES: Registry = Registry("task suite")
 SUITES.register("kitchen-v1", kitchen_suite)
+
+
+def _tabletop(scene: str = "tabletop-ur5e-v1") -> list[Task]:
+    from workbench.evals.tabletop_suite import tabletop_suite
+
+    return tabletop_suite(scene)
+
+
+SUITES.register("tabletop-ur5e-v1", _tabletop)
 
 
 def suite_tasks(suite: str) -> list[Task]:

@@ -127,11 +127,11 @@ class TabletopWorld:
         rng = np.random.default_rng(int(seed))
         place_all(sc, rng)
         st = TabletopState(seed=int(seed))
-        p_open = self.spec.randomisation.open_probability
+        opened = initial_open(self.spec, seed)
         for ps in self.spec.furniture:
             pid = ps.id or ""
             piece = sc.pieces[pid]
-            is_open = bool(piece.openable and rng.random() < p_open)
+            is_open = opened.get(pid, False)
             st.furniture[pid] = FurnState(open=is_open)
             sc.set_joint(pid, piece.model.model.open_position if is_open else 0.0)
         for oid, o in sc.objects.items():
@@ -293,10 +293,24 @@ class TabletopWorld:
             self.scene.close()
 
 
+def initial_open(spec: TabletopSceneSpec, seed: int) -> dict[str, bool]:
+    """Which lids and drawers a seed opens at reset (its own random stream, so it can be known
+    without building the scene: task suites pick seeds by it)."""
+    from workbench.sim.tabletop_schema import MODEL_OF
+
+    rng = np.random.default_rng([int(seed), 1])
+    p_open = spec.randomisation.open_probability
+    out = {}
+    for ps in spec.furniture:
+        if MODEL_OF[ps.type] in ("box", "drawer"):
+            out[ps.id or ""] = bool(rng.random() < p_open)
+    return out
+
+
 def build(spec: Any, *, width: int = 320, height: int = 240) -> TabletopWorld:
     if not isinstance(spec, TabletopSceneSpec):
         raise ConfigError(f"scene {getattr(spec, 'id', '?')!r} is not a tabletop scene file")
     return TabletopWorld(spec, width=width, height=height)
 
 
-__all__ = ["TabletopSnapshot", "TabletopWorld", "build"]
+__all__ = ["TabletopSnapshot", "TabletopWorld", "build", "initial_open"]

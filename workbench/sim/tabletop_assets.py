@@ -255,12 +255,13 @@ def object_model(kind: str) -> ObjectModel:
 
 
 def cup_collision(n: int = 10) -> tuple[list, list, list, list]:
-    """``(shape types, half extents / radii, positions, orientations)`` of a cup's compound."""
+    """``(shape types, sizes, positions, orientations)`` of a cup's compound: a base disc
+    (``[radius, height, 0]``) and a ring of wall boxes (half extents) standing on it."""
     from workbench.sim._pybullet import p
 
     types, halves, pos, orn = [], [], [], []
-    types.append(p.GEOM_BOX)
-    halves.append([CUP_R * 0.74, CUP_R * 0.74, CUP_BASE / 2])
+    types.append(p.GEOM_CYLINDER)
+    halves.append([CUP_R, CUP_BASE, 0.0])
     pos.append([0, 0, -CUP_H / 2 + CUP_BASE / 2])
     orn.append([0, 0, 0, 1])
     seg = 2 * math.pi * (CUP_R - CUP_WALL / 2) / n

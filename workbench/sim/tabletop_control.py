@@ -200,26 +200,19 @@ class TabletopController:
 
     # ------------------------------------------------------------------ motion pieces
     def hover(self, mo: Motion, xy, z: float, yaw: float, hook=None) -> None:
-        """Rise to ``z`` where the tool is, then swing across in joint space to above ``xy``."""
+        """Rise to ``z`` where the tool is, then swing around the base to above ``xy``."""
         cur = mo.tcp()
         if cur[2] < z - 0.005:
             mo.line((cur[0], cur[1], z), speed=FAST)
-        target = np.array([xy[0], xy[1], z])
-        from workbench.sim.tabletop_motion import _nearest_yaw
-
-        yaw = _nearest_yaw(yaw, mo._yaw_of(mo.q_cmd))
-        q, err = self.scene.arm.ik(target, yaw, mo.q_cmd)
-        if err > 0.004:
-            q, err = self.scene.arm.ik(target, yaw, self.q_rest)
-        if err > 0.004:
-            raise Unreachable(f"no IK solution above {np.round(target, 3).tolist()}")
-        mo.joints(q, hook=hook)
+        mo.arc(np.array([xy[0], xy[1], max(z, mo.tcp()[2])]), yaw, hook=hook)
 
     def go_rest(self, mo: Motion) -> None:
         cur = mo.tcp()
         z = max(cur[2], self.safe_z(cur, self.rest_tcp, self.state.held))
         if cur[2] < z - 0.005:
             mo.line((cur[0], cur[1], z), speed=FAST)
+        rest = self.rest_tcp
+        mo.arc(np.array([rest[0], rest[1], max(z, rest[2])]), self.scene.arm.base_yaw + math.pi / 2)
         mo.joints(self.q_rest)
 
     def _fail(self, sg: Subgoal, reason: R, message: str, iid: str | None = None) -> Outcome:
@@ -483,14 +476,19 @@ class TabletopController:
         return np.array([pos[0], pos[1], top]), radial + math.pi / 2
 
     def _release_tcp(self, oid: str, rid: str, spot: np.ndarray) -> np.ndarray:
+        """Where the tcp goes so that the held object's centre is above ``spot`` and its bottom
+        just above the supporting surface."""
         sc = self.scene
         lo, _ = sc.aabb(oid)
         tcp = sc.arm.tcp_pose()[0]
+        opos, _ = sc.pose(oid)
+        offset = np.asarray(opos[:2]) - tcp[:2]
         bottom_below_tcp = float(tcp[2] - lo[2])
         drop = 0.004
         if rid in sc.objects and sc.objects[rid].model.kind == "cup":
             drop = 0.004 if sc.objects[oid].model.kind == "cup" else 0.012
-        return np.array([spot[0], spot[1], float(spot[2]) + drop + bottom_below_tcp])
+        xy = np.asarray(spot[:2]) - offset
+        return np.array([xy[0], xy[1], float(spot[2]) + drop + bottom_below_tcp])
 
     # ------------------------------------------------------------------ Open / Close
     def _open_close(self, sg: Subgoal, pid: str, mo: Motion, hooks: Hooks) -> Outcome:
@@ -664,34 +662,55 @@ class TabletopController:
         else:
             d = (pos[:2] - base) / float(np.linalg.norm(pos[:2] - base))
             dist = 0.1
-        yaw = math.atan2(d[1], d[0]) + math.pi / 2
-        push_z = sc.table_z + FINGERTIP_BELOW_TCP + 0.008
-        start = np.array([*(pos[:2] - d * (rad + 0.024)), push_z])
-        end = np.array([*(pos[:2] + d * dist - d * (rad + 0.007)), push_z])
-        mo.finger_cmd = 0.0
-        z = self.safe_z(mo.tcp(), start, None)
-        self.hover(mo, start, z, yaw)
-        reason = hooks.on_arrival(self, sg, oid)
-        if reason is not None:
-            self.go_rest(mo)
-            return self._fail(sg, reason, f"the Push of {oid} did not happen", oid)
-        mo.line(start + np.array([0, 0, 0.05]), speed=FAST)
-        mo.line(start, speed=SLOW)
+        goal = pos[:2] + d * dist
         c = sc.client
         obody = sc.objects[oid].body
+        push_z = sc.table_z + FINGERTIP_BELOW_TCP + 0.008
+        lift_z = float(sc.aabb(oid)[1][2]) + FINGERTIP_BELOW_TCP + 0.03
+        mo.finger_cmd = 0.0
 
-        def stop(frac: float) -> bool:
+        def arrived() -> bool:
             if tid is None:
                 return False
             if c.getContactPoints(bodyA=obody, bodyB=sc.body_of(tid)):
                 return True
             return gap(self.footprint(oid), self.footprint(tid)) <= 0.003
 
-        if float(np.linalg.norm(end[:2] - start[:2])) > 0.005:
-            mo.line(end, speed=0.12, hook=stop)
-        back = mo.tcp() - np.array([*(d * 0.02), 0.0])
-        mo.line(back, speed=SLOW)
-        mo.line(back + np.array([0, 0, 0.08]), speed=FAST)
+        def behind(obj_xy: np.ndarray, direction: np.ndarray) -> np.ndarray:
+            return obj_xy - direction * (rad + 0.013)
+
+        first = True
+        for _ in range(40):
+            obj_xy = sc.pose(oid)[0][:2]
+            err = goal - obj_xy
+            if float(np.linalg.norm(err)) < 0.008 or arrived():
+                break
+            if float(np.dot(err, d)) < 0.0:
+                break
+            dk = err / float(np.linalg.norm(err))
+            yaw = math.atan2(dk[1], dk[0]) + math.pi / 2
+            spot = behind(obj_xy, dk)
+            tcp = mo.tcp()
+            if first or float(np.linalg.norm(tcp[:2] - spot)) > 0.012 or tcp[2] > push_z + 0.01:
+                if first:
+                    z = self.safe_z(tcp, spot, None)
+                    self.hover(mo, spot - dk * 0.012, z, yaw)
+                    reason = hooks.on_arrival(self, sg, oid)
+                    if reason is not None:
+                        self.go_rest(mo)
+                        return self._fail(sg, reason, f"the Push of {oid} did not happen", oid)
+                else:
+                    mo.line(np.array([tcp[0], tcp[1], max(lift_z, tcp[2])]), speed=FAST)
+                    mo.line(np.array([*(spot - dk * 0.012), max(lift_z, tcp[2])]), yaw, speed=FAST)
+                first = False
+                mo.line(np.array([*(spot - dk * 0.012), push_z]), yaw, speed=SLOW)
+            stride = min(0.03, float(np.linalg.norm(err)) + 0.004)
+            here = mo.tcp()
+            mo.line(np.array([*(here[:2] + dk * (stride + 0.01)), push_z]), speed=0.12,
+                    hook=lambda f: arrived())
+        tcp = mo.tcp()
+        mo.line(np.array([*(tcp[:2] - d * 0.02), tcp[2]]), speed=SLOW)
+        mo.line(mo.tcp() + np.array([0, 0, 0.08]), speed=FAST)
         self.go_rest(mo)
         mo.wait(0.3)
         now, _ = sc.pose(oid)

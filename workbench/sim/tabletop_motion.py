@@ -104,12 +104,15 @@ class Motion:
         start, goal = np.asarray(start, dtype=float), np.asarray(goal, dtype=float)
         n = max(1, math.ceil(float(np.linalg.norm(goal - start)) / WAYPOINT_M))
         n = max(n, math.ceil(abs(_wrap(yaw1 - yaw0)) / 0.08))
+        points = [start + (goal - start) * (k / n) for k in range(1, n + 1)]
+        yaws = [yaw0 + _wrap(yaw1 - yaw0) * (k / n) for k in range(1, n + 1)]
+        return self.plan_points(points, yaws, seed)
+
+    def plan_points(self, points, yaws, seed) -> list[np.ndarray]:
+        """IK for each Cartesian waypoint (tool down), seeded by the previous solution."""
         qs = []
         q = np.asarray(seed, dtype=float)
-        for k in range(1, n + 1):
-            s = k / n
-            pos = start + (goal - start) * s
-            yaw = yaw0 + _wrap(yaw1 - yaw0) * s
+        for k, (pos, yaw) in enumerate(zip(points, yaws, strict=True), start=1):
             q_new, err = self.arm.ik(pos, yaw, q)
             if err > IK_TOLERANCE:
                 raise Unreachable(f"no IK solution at {np.round(pos, 3).tolist()}")
@@ -160,6 +163,31 @@ class Motion:
         if ok:
             self.settle_arm()
         return ok
+
+    def arc(
+        self, goal, yaw: float, speed: float = 0.7, hook: StepHook | None = None
+    ) -> None:
+        """Move the tcp around the robot's base (radius, angle and height interpolated) to
+        ``goal``: the arm swings across without dipping, and never passes over its own base."""
+        base = self.arm.base_pos
+        start = self.tcp()
+        yaw0 = self._yaw_of(self.q_cmd)
+        yaw1 = _nearest_yaw(yaw, yaw0)
+        r0, r1 = (float(np.linalg.norm(np.asarray(v[:2]) - base[:2])) for v in (start, goal))
+        a0 = math.atan2(start[1] - base[1], start[0] - base[0])
+        a1 = a0 + _wrap(math.atan2(goal[1] - base[1], goal[0] - base[0]) - a0)
+        length = abs(a1 - a0) * max(r0, r1) + abs(r1 - r0) + abs(float(goal[2] - start[2]))
+        n = max(1, math.ceil(length / 0.015), math.ceil(abs(yaw1 - yaw0) / 0.08))
+        points, yaws = [], []
+        for k in range(1, n + 1):
+            s = k / n
+            r, a = r0 + (r1 - r0) * s, a0 + (a1 - a0) * s
+            z = start[2] + (goal[2] - start[2]) * s
+            points.append(np.array([base[0] + r * math.cos(a), base[1] + r * math.sin(a), z]))
+            yaws.append(yaw0 + (yaw1 - yaw0) * s)
+        qs = self.plan_points(points, yaws, self.q_cmd)
+        self.follow(qs, max(length / speed, abs(yaw1 - yaw0) / 2.5, 0.1), hook)
+        self.settle_arm()
 
     def joints(self, q, speed: float = 1.8, hook: StepHook | None = None) -> None:
         """Joint-space move (transfers at a safe height, the rest pose)."""

@@ -21,7 +21,6 @@ from workbench.sim import assets, furniture
 from workbench.sim._pybullet import BulletClient, native_stdout_silenced, p
 from workbench.sim.assets import RGBA
 from workbench.sim.tabletop_assets import (
-    CUP_H,
     ObjectModel,
     PieceModel,
     cup_collision,
@@ -303,10 +302,12 @@ class TabletopScene:
         elif om.kind == "ball":
             col = c.createCollisionShape(p.GEOM_SPHERE, radius=om.half[0])
         else:
-            types, halves, pos, orn = cup_collision()
+            types, sizes, pos, orn = cup_collision()
             col = c.createCollisionShapeArray(
                 shapeTypes=types,
-                halfExtents=halves,
+                radii=[s[0] for s in sizes],
+                lengths=[s[1] for s in sizes],
+                halfExtents=sizes,
                 collisionFramePositions=pos,
                 collisionFrameOrientations=orn,
             )
@@ -315,7 +316,6 @@ class TabletopScene:
             col,
             vis,
             basePosition=[2.0 + 0.2 * k, 2.0, 0.1],
-            baseInertialFramePosition=[0, 0, -CUP_H * 0.2] if om.kind == "cup" else [0, 0, 0],
         )
         c.changeDynamics(
             body,

@@ -1,0 +1,318 @@
+"""The UR5e tabletop suite: 60 long-horizon instructions in the spirit of the paper's robot study.
+
+Each task is an instruction, the steps it asks for in a small notation, a seed, and what follows
+from the steps: explicit goal conditions (where each object ends up, what is pushed against
+what, which lids end closed) and the expert subgoal sequence (a box or the drawer is opened,
+with an empty gripper, right before the first object that goes into it is picked up; a stack is
+built bottom-up from the object that stays in place). The expert and the goals come from this
+module's own expansion of the notation, not from the offline reasoner's reading of the text.
+
+Notation (one string per step)::
+
+    place RedBlock RedBox          # put RedBlock in/on RedBox (opening RedBox first if needed)
+    stack YellowCup GreenCup ...   # bottom to top; "stack A B C on Plate" puts A on the plate
+    push Ball RedBox               # push Ball against RedBox ("push Ball" pushes it forward)
+    open Drawer / close RedBox     # asked for by the instruction (the goal records the state)
+
+Seeds: every box or drawer a task opens starts closed at the task's seed (so the expert plan,
+which opens it, is executable as written), and a pushed object starts within reach of a short,
+straight push to its target. ``tests/test_tabletop_suite.py`` checks both against the world.
+"""
+
+from __future__ import annotations
+
+from workbench.core.types import Goal
+
+SCENE = "tabletop-ur5e-v1"
+
+# (task type, instruction, steps, seed)
+_TASKS: list[tuple[str, str, list[str], int]] = [
+    # ---- Sort: blocks into the boxes of their colour -----------------------------------------
+    ("Sort", "Put the red block in the red box and the blue block in the blue box, then close both boxes.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "close RedBox", "close BlueBox"], 0),
+    ("Sort", "Sort the red, blue and green blocks into the boxes of the same colour.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "place GreenBlock GreenBox"], 0),
+    ("Sort", "Place every block in its matching box; the yellow block has no box, so put it on the plate.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "place GreenBlock GreenBox", "place YellowBlock Plate"], 0),
+    ("Sort", "Put the green block in the green box and close it. After that, put the red block in the red box and close it too.",
+     ["place GreenBlock GreenBox", "close GreenBox", "place RedBlock RedBox", "close RedBox"], 0),
+    ("Sort", "Move the blue block into the blue box, the green block into the green box and the red block into the red box, then close all the lids.",
+     ["place BlueBlock BlueBox", "place GreenBlock GreenBox", "place RedBlock RedBox", "close RedBox", "close BlueBox", "close GreenBox"], 0),
+    ("Sort", "Drop the red block and the yellow block into the red box, then put the blue block in the blue box and shut both lids.",
+     ["place RedBlock RedBox", "place YellowBlock RedBox", "place BlueBlock BlueBox", "close RedBox", "close BlueBox"], 0),
+    ("Sort", "Pack the green and yellow blocks into the green box and close it, then put the red cup on the plate.",
+     ["place GreenBlock GreenBox", "place YellowBlock GreenBox", "close GreenBox", "place RedCup Plate"], 0),
+    ("Sort", "Put each block into the box that matches its colour, and then close every box.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "place GreenBlock GreenBox", "close RedBox", "close BlueBox", "close GreenBox"], 0),
+    ("Sort", "Store the blue block in the blue box and the red block in the red box. Finally, put the green block on top of the yellow block.",
+     ["place BlueBlock BlueBox", "place RedBlock RedBox", "place GreenBlock YellowBlock"], 0),
+    ("Sort", "Put the red, blue and green blocks in their own boxes, then push the ball against the plate.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "place GreenBlock GreenBox", "push Ball Plate"], 0),
+    # ---- Stack: towers of cups (and blocks) in a given order --------------------------------
+    ("Stack", "Stack the cups in colour order, then put the green block on the plate.",
+     ["stack RedCup BlueCup GreenCup YellowCup", "place GreenBlock Plate"], 0),
+    ("Stack", "Stack the cups in reverse colour order on the plate.",
+     ["stack YellowCup GreenCup BlueCup RedCup on Plate"], 0),
+    ("Stack", "Stack all four cups with the green cup at the bottom, then put the red block in the red box.",
+     ["stack GreenCup RedCup BlueCup YellowCup", "place RedBlock RedBox"], 0),
+    ("Stack", "Build a tower of the cups from yellow to red, and afterwards put the blue block on the plate.",
+     ["stack YellowCup GreenCup BlueCup RedCup", "place BlueBlock Plate"], 0),
+    ("Stack", "Stack the blocks in colour order, then stack the blue cup on the red cup.",
+     ["stack RedBlock BlueBlock GreenBlock YellowBlock", "place BlueCup RedCup"], 0),
+    ("Stack", "Stack the red, green and blue cups in that order on the plate, then put the ball in the yellow cup.",
+     ["stack RedCup GreenCup BlueCup on Plate", "place Ball YellowCup"], 0),
+    ("Stack", "Put the yellow cup on the plate, stack the other cups on it in reverse colour order, and drop the ball into the top cup.",
+     ["stack YellowCup GreenCup BlueCup RedCup on Plate", "place Ball RedCup"], 0),
+    ("Stack", "Stack the blocks with the yellow one at the bottom and the red one on top, then put the ball in the green cup.",
+     ["stack YellowBlock BlueBlock GreenBlock RedBlock", "place Ball GreenCup"], 0),
+    ("Stack", "Stack the cups so that the blue one is at the bottom, then put the green block in the green box.",
+     ["stack BlueCup RedCup GreenCup YellowCup", "place GreenBlock GreenBox"], 0),
+    ("Stack", "Stack the blocks in reverse colour order on the plate.",
+     ["stack YellowBlock GreenBlock BlueBlock RedBlock on Plate"], 0),
+    ("Stack", "Put the blue cup on the yellow cup and the red cup on the blue cup. Then put the green cup in the green box and close it.",
+     ["place BlueCup YellowCup", "place RedCup BlueCup", "place GreenCup GreenBox", "close GreenBox"], 0),
+    ("Stack", "Make two towers: the red cup on the blue cup, and the green block on the yellow block. Then push the ball against the red box and put the yellow cup on the plate.",
+     ["place RedCup BlueCup", "place GreenBlock YellowBlock", "push Ball RedBox", "place YellowCup Plate"], 0),
+    # ---- Store: the drawer -------------------------------------------------------------------
+    ("Store", "Put the ball and the red block in the drawer and close it, then put the blue cup on the plate.",
+     ["place Ball Drawer", "place RedBlock Drawer", "close Drawer", "place BlueCup Plate"], 0),
+    ("Store", "Open the drawer, put the yellow block inside, close it, and then put the blue block in the blue box.",
+     ["open Drawer", "place YellowBlock Drawer", "close Drawer", "place BlueBlock BlueBox"], 0),
+    ("Store", "Store the green cup in the drawer and close the drawer, then stack the blue cup on the red cup.",
+     ["place GreenCup Drawer", "close Drawer", "place BlueCup RedCup"], 0),
+    ("Store", "Put the blue block and the green block into the drawer, close it, and finally put the red block in the red box.",
+     ["place BlueBlock Drawer", "place GreenBlock Drawer", "close Drawer", "place RedBlock RedBox"], 0),
+    ("Store", "Tidy up: the ball goes into the drawer, the red block into the red box and the yellow cup onto the plate. Close the drawer at the end.",
+     ["place Ball Drawer", "place RedBlock RedBox", "place YellowCup Plate", "close Drawer"], 0),
+    ("Store", "Put the yellow block in the drawer, close the drawer, and stack the cups in colour order.",
+     ["place YellowBlock Drawer", "close Drawer", "stack RedCup BlueCup GreenCup YellowCup"], 0),
+    ("Store", "Move the red block into the drawer and the blue block into the blue box, then close both.",
+     ["place RedBlock Drawer", "place BlueBlock BlueBox", "close Drawer", "close BlueBox"], 0),
+    ("Store", "Put the ball in the drawer. Next, put the green block in the green box. Lastly, close the drawer and the green box.",
+     ["place Ball Drawer", "place GreenBlock GreenBox", "close Drawer", "close GreenBox"], 0),
+    ("Store", "Open the drawer and put the red block and the green block inside it, then put the yellow block on the plate.",
+     ["open Drawer", "place RedBlock Drawer", "place GreenBlock Drawer", "place YellowBlock Plate"], 0),
+    ("Store", "Put the blue cup in the drawer and close it; then put the yellow block in the green box.",
+     ["place BlueCup Drawer", "close Drawer", "place YellowBlock GreenBox"], 0),
+    # ---- Serve: the plate and cups as holders ----------------------------------------------
+    ("Serve", "Put the red block, the blue block and the yellow block on the plate, then put the ball in the green cup.",
+     ["place RedBlock Plate", "place BlueBlock Plate", "place YellowBlock Plate", "place Ball GreenCup"], 0),
+    ("Serve", "Set the yellow cup on the plate and put the green block into it, then put the red block in the red box.",
+     ["place YellowCup Plate", "place GreenBlock YellowCup", "place RedBlock RedBox"], 0),
+    ("Serve", "Put a block into each cup of the same colour.",
+     ["place RedBlock RedCup", "place BlueBlock BlueCup", "place GreenBlock GreenCup", "place YellowBlock YellowCup"], 0),
+    ("Serve", "Put the red cup on the plate, the blue block in the red cup, and the ball in the yellow cup.",
+     ["place RedCup Plate", "place BlueBlock RedCup", "place Ball YellowCup"], 0),
+    ("Serve", "Put the green block and the yellow block on the plate, then stack the blue cup on the red cup and the green cup on the blue cup.",
+     ["place GreenBlock Plate", "place YellowBlock Plate", "place BlueCup RedCup", "place GreenCup BlueCup"], 0),
+    ("Serve", "Place the blue cup on the plate and drop the red block into it. After that, put the yellow block in the drawer and close it.",
+     ["place BlueCup Plate", "place RedBlock BlueCup", "place YellowBlock Drawer", "close Drawer"], 0),
+    ("Serve", "Put the yellow block into the red cup and the green block into the blue cup, then put the red block on the plate.",
+     ["place YellowBlock RedCup", "place GreenBlock BlueCup", "place RedBlock Plate"], 0),
+    ("Serve", "Put the ball into the blue cup, then put the blue block, the green block and the red block in the blue box and close it.",
+     ["place Ball BlueCup", "place BlueBlock BlueBox", "place GreenBlock BlueBox", "place RedBlock BlueBox", "close BlueBox"], 0),
+    # ---- Push ---------------------------------------------------------------------------------
+    ("Push", "Push the ball against the green box, then put the red block and the blue block in their corresponding boxes.",
+     ["push Ball GreenBox", "place RedBlock RedBox", "place BlueBlock BlueBox"], 0),
+    ("Push", "Slide the yellow block towards the plate until it touches it, then stack the cups in colour order.",
+     ["push YellowBlock Plate", "stack RedCup BlueCup GreenCup YellowCup"], 0),
+    ("Push", "Push the red cup against the drawer, put the green block in the green box, and put the ball in the blue cup.",
+     ["push RedCup Drawer", "place GreenBlock GreenBox", "place Ball BlueCup"], 0),
+    ("Push", "Push the ball forward, then put the yellow block on the plate and the red block and the green block in the drawer.",
+     ["push Ball", "place YellowBlock Plate", "place RedBlock Drawer", "place GreenBlock Drawer"], 0),
+    ("Push", "Push the green cup against the blue box, then put the blue block in the blue box and close it, and put the red block on the plate.",
+     ["push GreenCup BlueBox", "place BlueBlock BlueBox", "close BlueBox", "place RedBlock Plate"], 0),
+    ("Push", "Slide the blue block against the red box. Then stack the yellow cup on the green cup and the red cup on the yellow cup, and put the green block on the plate.",
+     ["push BlueBlock RedBox", "place YellowCup GreenCup", "place RedCup YellowCup", "place GreenBlock Plate"], 0),
+    ("Push", "Put the green block in the drawer and close it, then push the ball against the plate and put the yellow block in the red box.",
+     ["place GreenBlock Drawer", "close Drawer", "push Ball Plate", "place YellowBlock RedBox"], 0),
+    ("Push", "Push the yellow cup against the green box, then sort the red and green blocks into their corresponding boxes.",
+     ["push YellowCup GreenBox", "place RedBlock RedBox", "place GreenBlock GreenBox"], 0),
+    # ---- Mixed: long tidy-ups ----------------------------------------------------------------
+    ("Mixed", "Arrange the red and blue blocks in their corresponding boxes, then stack the cups in reverse colour order.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "stack YellowCup GreenCup BlueCup RedCup"], 0),
+    ("Mixed", "Put the green block in the green box, the ball in the drawer, close both, and then stack the red cup on the yellow cup.",
+     ["place GreenBlock GreenBox", "place Ball Drawer", "close GreenBox", "close Drawer", "place RedCup YellowCup"], 0),
+    ("Mixed", "First put the blue cup on the plate. Then put the red block and the yellow block into the red box and close it. Finally, put the green block on the blue block.",
+     ["place BlueCup Plate", "place RedBlock RedBox", "place YellowBlock RedBox", "close RedBox", "place GreenBlock BlueBlock"], 0),
+    ("Mixed", "Stack the cups in colour order on the plate, then put the ball in the drawer and close it.",
+     ["stack RedCup BlueCup GreenCup YellowCup on Plate", "place Ball Drawer", "close Drawer"], 0),
+    ("Mixed", "Put each coloured block in the box of the same colour, close the lids, and put the yellow block on the plate.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "place GreenBlock GreenBox", "close RedBox", "close BlueBox", "close GreenBox", "place YellowBlock Plate"], 0),
+    ("Mixed", "Put the yellow cup in the green box and close it, then stack the blue cup on the red cup and put the ball in the blue cup.",
+     ["place YellowCup GreenBox", "close GreenBox", "place BlueCup RedCup", "place Ball BlueCup"], 0),
+    ("Mixed", "Clear the table: the red block goes in the red box, the blue block in the blue box, the green block in the drawer, and the ball in the yellow cup.",
+     ["place RedBlock RedBox", "place BlueBlock BlueBox", "place GreenBlock Drawer", "place Ball YellowCup"], 0),
+    ("Mixed", "Put the red cup on the plate and stack the green cup on it. After that, put the blue block in the blue box, close it, and push the ball against the drawer.",
+     ["place RedCup Plate", "place GreenCup RedCup", "place BlueBlock BlueBox", "close BlueBox", "push Ball Drawer"], 0),
+    ("Mixed", "Put the blocks in the drawer two at a time: first the red and blue ones, close the drawer, then put the green block in the green box and the yellow block on the plate.",
+     ["place RedBlock Drawer", "place BlueBlock Drawer", "close Drawer", "place GreenBlock GreenBox", "place YellowBlock Plate"], 0),
+    ("Mixed", "Stack the blocks in reverse colour order, then put the yellow cup in the drawer and close it.",
+     ["stack YellowBlock GreenBlock BlueBlock RedBlock", "place YellowCup Drawer", "close Drawer"], 0),
+    ("Mixed", "Put the green cup on the plate, the yellow block into the green cup, the red block into the red box and the blue block into the blue box; then close the red box and the blue box.",
+     ["place GreenCup Plate", "place YellowBlock GreenCup", "place RedBlock RedBox", "place BlueBlock BlueBox", "close RedBox", "close BlueBox"], 0),
+    ("Mixed", "Put the ball in the red cup, stack the red cup on the blue cup, and then put the green and yellow blocks in the green box and close it.",
+     ["place Ball RedCup", "place RedCup BlueCup", "place GreenBlock GreenBox", "place YellowBlock GreenBox", "close GreenBox"], 0),
+]
+
+def _containers(steps: list[str]) -> list[str]:
+    out = []
+    for s in steps:
+        w = s.split()
+        targets = [w[2]] if w[0] == "place" else ([w[1]] if w[0] == "open" else [])
+        for t in targets:
+            if (t.endswith("Box") or t == "Drawer") and t not in out:
+                out.append(t)
+    return out
+
+
+def expand(steps: list[str]) -> tuple[list[tuple[str, str, str | None]], list[dict]]:
+    """The expert subgoals and the goal conditions of a task's steps."""
+    plan: list[tuple[str, str, str | None]] = []
+    opened: set[str] = set()
+    parent: dict[str, str] = {}
+    near: dict[str, str] = {}
+    state: dict[str, str] = {}
+
+    def place(obj: str, target: str) -> None:
+        if (target.endswith("Box") or target == "Drawer") and target not in opened:
+            plan.append(("Open", target, None))
+            opened.add(target)
+        plan.append(("Pickup", obj, None))
+        plan.append(("Put", obj, target))
+        parent[obj] = target
+        near.pop(obj, None)
+
+    for step in steps:
+        w = step.split()
+        if w[0] == "place":
+            place(w[1], w[2])
+        elif w[0] == "stack":
+            items = w[1:]
+            base = None
+            if "on" in items:
+                k = items.index("on")
+                items, base = items[:k], items[k + 1]
+            if base:
+                place(items[0], base)
+            for below, above in zip(items, items[1:], strict=False):
+                place(above, below)
+        elif w[0] == "push":
+            plan.append(("Push", w[1], w[2] if len(w) > 2 else None))
+            parent.pop(w[1], None)
+            if len(w) > 2:
+                near[w[1]] = w[2]
+        elif w[0] == "open":
+            if w[1] not in opened:
+                plan.append(("Open", w[1], None))
+                opened.add(w[1])
+            state[w[1]] = "open"
+        elif w[0] == "close":
+            plan.append(("Close", w[1], None))
+            opened.discard(w[1])
+            state[w[1]] = "closed"
+        else:  # pragma: no cover - a typo in the table above
+            raise ValueError(f"unknown step {step!r}")
+    conds: list[dict] = [{"object": o, "parent": r} for o, r in parent.items()]
+    conds += [{"object": o, "near": t} for o, t in near.items()]
+    conds += [{"object": c, "state": s} for c, s in state.items()]
+    return plan, conds
+
+
+# Seeds found by ``python -m workbench.evals.tabletop_suite`` (closed containers, short pushes).
+_SEED_TABLE: list[int] = [
+    0, 105, 200, 301, 409, 503, 600, 703, 801, 975, 1000, 1100, 1204, 1300, 1400, 1500, 1600, 1700,
+    1801, 1900, 2000, 2101, 2200, 2300, 2400, 2504, 2602, 2702, 2815, 2900, 3002, 3104, 3200, 3303,
+    3400, 3500, 3600, 3700, 3800, 3901, 4001, 4103, 4203, 4301, 4401, 4507, 4625, 4743, 4801, 4902,
+    5000, 5100, 5215, 5301, 5405, 5503, 5611, 5700, 5800, 5900,
+]
+
+
+def tabletop_suite(scene: str = SCENE):
+    """The 60 tasks (``Task`` objects with ``expert`` subgoals)."""
+    from workbench.evals.suites import Task
+
+    tasks = []
+    counters: dict[str, int] = {}
+    for k, (kind, text, steps, _) in enumerate(_TASKS):
+        plan, conds = expand(steps)
+        counters[kind] = counters.get(kind, 0) + 1
+        seed = _SEED_TABLE[k] if k < len(_SEED_TABLE) else 7000 + 10 * k
+        tasks.append(
+            Task(
+                id=f"{kind.lower()}-{counters[kind]:02d}",
+                task_type=kind,
+                instruction=text,
+                goal=Goal(task_type=kind, object_target=conds[0]["object"], conditions=conds),
+                seed=seed,
+                scene=scene,
+                expert=tuple(plan),
+            )
+        )
+    return tasks
+
+
+def seed_ok(world, steps: list[str], seed: int) -> bool:
+    """Every container the task opens starts closed; each push is short and in reach."""
+    import math
+
+    import numpy as np
+
+    from workbench.sim.tabletop import initial_open
+    from workbench.sim.tabletop_layout import gap
+
+    opened = initial_open(world.spec, seed)
+    if any(opened.get(f"{c}_1", False) for c in _containers(steps)):
+        return False
+    pushes = [s.split() for s in steps if s.startswith("push")]
+    if not pushes:
+        return True
+    world.reset(seed)
+    ctl = world.controller
+    base = world.scene.arm.base_pos[:2]
+    for w in pushes:
+        obj = f"{w[1]}_1"
+        pos = world.scene.pose(obj)[0][:2]
+        if len(w) < 3:
+            if float(np.linalg.norm(pos - base)) > 0.55:
+                return False
+            continue
+        tgt = f"{w[2]}_1"
+        g = gap(ctl.footprint(obj), ctl.footprint(tgt))
+        if not 0.05 <= g <= 0.3:
+            return False
+        tpos = world.scene.pose(tgt)[0][:2]
+        for s in np.linspace(0.0, 1.0, 11):
+            pt = pos + (tpos - pos) * s
+            if float(np.linalg.norm(pt - base)) < 0.32:
+                return False
+        d = (tpos - pos) / float(np.linalg.norm(tpos - pos))
+        for other in world.scene.objects:
+            if other == obj:
+                continue
+            opos = world.scene.pose(other)[0][:2]
+            along = float(np.dot(opos - pos, d))
+            rel = opos - pos
+            if 0.0 < along < g and abs(float(d[0] * rel[1] - d[1] * rel[0])) < 0.06:
+                return False
+        _ = math
+    return True
+
+
+def find_seeds(start: int = 0) -> list[int]:
+    """A seed per task that satisfies :func:`seed_ok` (slow: builds the world)."""
+    from workbench.sim import load_world
+
+    world = load_world(SCENE)
+    out = []
+    for k, (_, _, steps, _) in enumerate(_TASKS):
+        seed = start + 100 * k
+        while not seed_ok(world, steps, seed):
+            seed += 1
+        out.append(seed)
+    world.close()
+    return out
+
+
+if __name__ == "__main__":  # pragma: no cover - maintenance: regenerate _SEED_TABLE
+    print(find_seeds())
