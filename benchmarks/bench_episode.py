@@ -115,7 +115,9 @@ def full_episodes(world: KitchenWorld, repeat: int) -> None:
             with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
                 cfg = EpisodeConfig(instruction=task.instruction, goal=task.goal, seed=task.seed)
                 t0 = time.perf_counter()
-                res = EpisodeRunner(cfg, world=world, model=model, session_dir=Path(tmp) / "s").run()
+                res = EpisodeRunner(
+                    cfg, world=world, model=model, session_dir=Path(tmp) / "s"
+                ).run()
                 times.append(time.perf_counter() - t0)
             steps, ok = len(res["steps"]), ok and res["success"]
         print(

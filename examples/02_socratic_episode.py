@@ -26,7 +26,9 @@ def main() -> None:
     args = ap.parse_args()
 
     out = args.out or Path(tempfile.mkdtemp(prefix="workbench-example-"))
-    config = EpisodeConfig(instruction=args.instruction, inject=[args.inject] if args.inject else [])
+    config = EpisodeConfig(
+        instruction=args.instruction, inject=[args.inject] if args.inject else []
+    )
     result = EpisodeRunner(config, session_dir=out).run()
 
     session = load_export(out / "session.json")

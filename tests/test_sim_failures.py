@@ -91,14 +91,26 @@ SCENARIOS = {
 }
 
 
+def _kitchen_kinds() -> list[str]:
+    w = load_world("kitchen-v1")
+    try:
+        return w.failure_kinds()
+    finally:
+        w.close()
+
+
+KITCHEN_KINDS = _kitchen_kinds()
+"""The registered kinds that apply in the kitchen (tabletop-only kinds are tested there)."""
+
+
 def test_every_registered_kind_has_a_scenario_and_a_docstring() -> None:
-    assert sorted(SCENARIOS) == FAILURES.keys()
+    assert sorted(SCENARIOS) == sorted(KITCHEN_KINDS)
     for _, kind in FAILURES.items():
         doc = type(kind).__doc__ or ""
         assert "Applies" in doc and len(doc) > 100
 
 
-@pytest.mark.parametrize("kind", FAILURES.keys())
+@pytest.mark.parametrize("kind", KITCHEN_KINDS)
 def test_kind_fires_once_and_is_recorded(world: KitchenWorld, kind: str) -> None:
     w = prepare(world)
     setup, step, reason, check = SCENARIOS[kind](w)
@@ -115,7 +127,7 @@ def test_kind_fires_once_and_is_recorded(world: KitchenWorld, kind: str) -> None
     check(w, out)
 
 
-@pytest.mark.parametrize("kind", FAILURES.keys())
+@pytest.mark.parametrize("kind", KITCHEN_KINDS)
 def test_injection_is_deterministic(world: KitchenWorld, kind: str) -> None:
     results = []
     for _ in range(2):
@@ -166,7 +178,8 @@ def test_unknown_kind_lists_the_known_ones(world: KitchenWorld) -> None:
 
 
 def test_failure_kinds_for_the_kitchen(world: KitchenWorld) -> None:
-    assert world.failure_kinds() == FAILURES.keys()
+    assert world.failure_kinds() == sorted(SCENARIOS)
+    assert "lid_closed" not in world.failure_kinds()
 
 
 def test_reset_disarms(world: KitchenWorld) -> None:

@@ -96,7 +96,9 @@ class TabletopCameras:
         m = np.asarray(p.getMatrixFromQuaternion(quat)).reshape(3, 3)
         fwd, up = m[:, 2], -m[:, 1]
         eye = pos
-        return list(self.scene.client.computeViewMatrix(eye.tolist(), (eye + fwd).tolist(), up.tolist()))
+        return list(
+            self.scene.client.computeViewMatrix(eye.tolist(), (eye + fwd).tolist(), up.tolist())
+        )
 
     def render(self, camera: str = "overview") -> tuple[np.ndarray, np.ndarray]:
         """``(rgb (H, W, 3) uint8, segmentation (H, W) int32 body ids, -1 background)``."""

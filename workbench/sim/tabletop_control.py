@@ -17,19 +17,25 @@ Injection points (:class:`Hooks`) let a failure kind change the world at the mom
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from workbench.core.types import TABLETOP_ACTIONS, Outcome, Subgoal
 from workbench.core.types import FailureReason as R
-from workbench.core.types import Outcome, Subgoal, TABLETOP_ACTIONS
 from workbench.core.world import MotionCallback
 from workbench.sim.state import WorldState
 from workbench.sim.tabletop_assets import LID_OPEN, LID_T, TAB
 from workbench.sim.tabletop_camera import TabletopCameras
 from workbench.sim.tabletop_layout import Footprint, container_spot, gap, object_radius, table_spot
 from workbench.sim.tabletop_motion import Motion, Unreachable
-from workbench.sim.tabletop_robot import FINGERTIP_BELOW_TCP, FINGER_TRAVEL
+from workbench.sim.tabletop_robot import (
+    FINGER,
+    FINGERTIP_BELOW_TCP,
+    GRIP_MARGIN,
+    PALM,
+    PALM_ABOVE_TCP,
+)
 from workbench.sim.tabletop_scene import TABLE_ID, TabletopScene, yaw_of
 
 SLOW, FAST = 0.22, 0.5
@@ -56,6 +62,8 @@ class TabletopState(WorldState):
     """The held object's pose in the tcp frame ``(position, quaternion)``."""
     constraint: int | None = None
     """pybullet id of the assist constraint (re-created on restore)."""
+    grasp_tries: dict[str, int] = field(default_factory=dict)
+    """Missed grasps per object since it was last held (a redo turns the gripper)."""
 
 
 class Hooks:
@@ -105,9 +113,11 @@ class TabletopController:
         if iid == TABLE_ID:
             return "Table"
         if iid in sc.pieces:
-            return sc.pieces[iid].model.model.articulation and (
-                "box" if sc.pieces[iid].type.endswith("Box") else "drawer"
-            ) or "plate"
+            return (
+                sc.pieces[iid].model.model.articulation
+                and ("box" if sc.pieces[iid].type.endswith("Box") else "drawer")
+                or "plate"
+            )
         return sc.objects[iid].model.kind
 
     def is_open(self, iid: str) -> bool:
@@ -119,7 +129,11 @@ class TabletopController:
     def enclosed(self, oid: str) -> bool:
         """Inside a closed box or drawer (at any depth)."""
         for par in self.state.chain(oid):
-            if par in self.scene.pieces and self.scene.pieces[par].openable and not self.is_open(par):
+            if (
+                par in self.scene.pieces
+                and self.scene.pieces[par].openable
+                and not self.is_open(par)
+            ):
                 return True
         return False
 
@@ -260,7 +274,9 @@ class TabletopController:
 
     # ------------------------------------------------------------------ Pickup
     def grasp_pose(self, oid: str) -> tuple[np.ndarray, float]:
-        """Tcp position and yaw for a top-down grasp of ``oid`` where it lies now."""
+        """Tcp position and yaw for a top-down grasp of ``oid`` where it lies now: the yaw that
+        leaves the fingers and the palm most room, high enough for the palm to clear the walls of
+        a box the object is in."""
         sc = self.scene
         om = sc.objects[oid].model
         pos, quat = sc.pose(oid)
@@ -269,47 +285,96 @@ class TabletopController:
         lo, hi = sc.aabb(oid)
         base = sc.arm.base_pos[:2]
         radial = math.atan2(pos[1] - base[1], pos[0] - base[0])
-        if upright:
+        if om.kind == "block":
+            centre_z = float((lo[2] + hi[2]) / 2)
+            up = int(np.argmax(np.abs(m[2, :])))
+            cands = [math.atan2(m[1, k], m[0, k]) for k in range(3) if k != up]
+        elif upright:
             centre_z = float(pos[2]) + om.grasp_dz
-            if om.kind == "block":
-                y0 = yaw_of(quat)
-                cands = [y0 + k * math.pi / 2 for k in range(2)]
-            else:
-                cands = [radial + k * math.pi / 4 for k in range(4)]
+            cands = [radial + k * math.pi / 8 for k in range(8)]
         else:
             centre_z = float((lo[2] + hi[2]) / 2)
             axis = m[:2, 2]
             cands = [math.atan2(axis[1], axis[0]) + math.pi / 2]
         z = max(centre_z, float(lo[2]) + FINGERTIP_BELOW_TCP + 0.005)
-        half = om.grip_width / 2 + 0.021
-        best = max(cands, key=lambda y: self._finger_room(oid, pos, y, half))
-        return np.array([pos[0], pos[1], z]), best
+        container = self.state.objects[oid].parent
+        if container in sc.pieces and sc.pieces[container].type != "Plate":
+            wall_top = sc.table_z + self._wall_height(container)
+            z = max(z, wall_top + 0.006 - PALM_ABOVE_TCP)
+            z = min(z, float(hi[2]) - 0.012 + FINGERTIP_BELOW_TCP)
+        half = om.grip_width / 2 + GRIP_MARGIN
+        tcp = np.array([pos[0], pos[1], z])
+        ranked = sorted(cands, key=lambda y: -self.gripper_room(tcp, y, half, {oid}))
+        # A redo after a missed grasp tries the next best way round.
+        tries = self.state.grasp_tries.get(oid, 0)
+        return tcp, ranked[tries % len(ranked)]
 
-    def _finger_room(self, oid: str, pos, yaw: float, half: float) -> float:
-        st, sc = self.state, self.scene
+    def _wall_height(self, pid: str) -> float:
+        """Height of the walls around a box's or the drawer's contents."""
+        from workbench.sim.tabletop_assets import DRAWER_BOX, DRAWER_Z0
+
+        if self.scene.pieces[pid].type == "Drawer":
+            return DRAWER_Z0 + DRAWER_BOX[2]
+        return self.scene.pieces[pid].model.height
+
+    def gripper_room(self, tcp, yaw: float, opening: float, ignore: set[str]) -> float:
+        """Free distance around the fingers (open to ``opening`` either side of the tcp) and the
+        palm, against objects and fixed pieces tall enough to touch them (negative: collision).
+        Inside a box or the drawer, its walls count instead of its footprint."""
+        from workbench.sim.tabletop_layout import piece_polygon
+
+        sc, st = self.scene, self.state
         d = np.array([math.cos(yaw), math.sin(yaw)])
+        n = np.array([-d[1], d[0]])
+        xy = np.asarray(tcp[:2], dtype=float)
+
+        def rect(cx: float, hx: float, hy: float) -> np.ndarray:
+            c = xy + cx * d
+            return np.array(
+                [c + sx * hx * d + sy * hy * n for sx, sy in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+            )
+
+        fx, fy = FINGER[0] / 2, FINGER[1] / 2
+        fingers = [Footprint(xy, poly=rect(s * (opening + fx), fx, fy)) for s in (1, -1)]
+        palm = Footprint(xy, poly=rect(0.0, PALM[0] / 2, PALM[1] / 2))
+        tip_z = float(tcp[2]) - FINGERTIP_BELOW_TCP
+        palm_z = float(tcp[2]) + PALM_ABOVE_TCP
+        inside = {p for iid in ignore if iid in st.objects for p in st.chain(iid) if p in sc.pieces}
         room = 1.0
-        container = st.objects[oid].parent
-        for sgn in (1, -1):
-            f = np.asarray(pos[:2]) + sgn * half * d
-            for other in sc.objects:
-                if other == oid or st.objects[other].held:
-                    continue
-                opos, _ = sc.pose(other)
-                if abs(opos[2] - pos[2]) > 0.08:
-                    continue
-                room = min(
-                    room, float(np.linalg.norm(f - opos[:2])) - object_radius(sc, other) - 0.006
+        for iid in list(sc.objects) + list(sc.pieces):
+            if iid in ignore or iid in inside or (iid in st.objects and st.objects[iid].held):
+                continue
+            top = float(sc.aabb(iid)[1][2])
+            if top < tip_z:
+                continue
+            if iid in sc.pieces:
+                pos, quat = sc.pose(iid)
+                fp = Footprint(
+                    pos[:2], poly=piece_polygon(sc.pieces[iid].model.extent, pos, yaw_of(quat))
                 )
-            if container in sc.pieces and sc.pieces[container].type != "Plate":
-                ppos, pyaw = sc.piece_frame(container)
-                pm = sc.pieces[container].model
-                inner_c = sc.to_world(container, (np.mean([s[0] for s in pm.spots]), 0, 0), pm.spot_link)
-                local = np.array(
-                    [[math.cos(pyaw), math.sin(pyaw)], [-math.sin(pyaw), math.cos(pyaw)]]
-                ) @ (f - inner_c[:2])
-                room = min(room, pm.inner[0] - abs(local[0]) - 0.006, pm.inner[1] - abs(local[1]) - 0.006)
-                _ = ppos
+            else:
+                fp = self.footprint(iid)
+            parts = fingers + ([palm] if top > palm_z else [])
+            room = min(room, *(gap(part, fp) for part in parts))
+        for pid in inside:
+            pm = sc.pieces[pid].model
+            if pm.inner == (0.0, 0.0) or sc.pieces[pid].type == "Plate":
+                continue
+            _, pyaw = sc.piece_frame(pid)
+            centre = sc.to_world(
+                pid, (float(np.mean([s[0] for s in pm.spots])), 0.0, 0.0), pm.spot_link
+            )
+            rot = np.array([[math.cos(pyaw), math.sin(pyaw)], [-math.sin(pyaw), math.cos(pyaw)]])
+            wall_top = sc.table_z + self._wall_height(pid)
+            parts = [f.poly for f in fingers] + ([palm.poly] if wall_top > palm_z else [])
+            for poly in parts:
+                assert poly is not None
+                local = (poly - centre[:2]) @ rot.T
+                room = min(
+                    room,
+                    float(pm.inner[0] - np.max(np.abs(local[:, 0]))),
+                    float(pm.inner[1] - np.max(np.abs(local[:, 1]))),
+                )
         return room
 
     def _pickup(self, sg: Subgoal, oid: str, mo: Motion, hooks: Hooks) -> Outcome:
@@ -321,14 +386,17 @@ class TabletopController:
             return self._fail(sg, R.HANDS_FULL, f"the gripper is not empty: {what}", oid)
         if not self.cams.visible(oid):
             return self._fail(sg, R.NOT_VISIBLE, f"{oid} is not in view", oid)
-        if self.children(oid):
-            on = ", ".join(self.children(oid))
+        riders = self.children(oid)
+        if sc.objects[oid].model.kind == "cup":
+            riders = [r for r in riders if sc.objects[r].model.kind == "cup"]
+        if riders:
+            on = ", ".join(riders)
             return self._fail(sg, R.TARGET_OCCUPIED, f"{on} rests on {oid}", oid)
         seen, _ = sc.pose(oid)
         hooks.after_select(self, sg, oid)
         grasp, yaw = self.grasp_pose(oid)
         om = sc.objects[oid].model
-        mo.open_gripper(om.grip_width + 0.03)
+        mo.open_gripper(om.grip_width + 2 * GRIP_MARGIN)
         z = self.safe_z(mo.tcp(), grasp, None)
         self.hover(mo, grasp, z, yaw)
         reason = hooks.on_arrival(self, sg, oid)
@@ -342,11 +410,13 @@ class TabletopController:
         mo.line(grasp + np.array([0, 0, 0.05]), speed=FAST)
         mo.line(grasp, speed=SLOW)
         if not mo.close_on(sc.objects[oid].body):
+            st.grasp_tries[oid] = st.grasp_tries.get(oid, 0) + 1
             mo.open_gripper()
             mo.line(grasp + np.array([0, 0, 0.08]), speed=FAST)
             self.go_rest(mo)
             return self._fail(sg, R.GRASP_MISSED, f"the fingers closed without holding {oid}", oid)
         st.grasp = mo.attach(sc.objects[oid].body)
+        st.grasp_tries.pop(oid, None)
         st.held = oid
         o = st.objects[oid]
         o.held, o.parent, o.region = True, None, None
@@ -413,7 +483,7 @@ class TabletopController:
         def transfer(frac: float) -> None:
             if frac >= slip_at[0] > 0.0:
                 tcp_xy = sc.arm.tcp_pose()[0][:2]
-                if float(np.linalg.norm(tcp_xy - base)) >= r_min or frac >= 0.999:
+                if float(np.linalg.norm(tcp_xy - base)) >= r_min and self._clear_below(oid, tcp_xy):
                     hooks.mid_transfer(self, mo, frac)
                     slip_at[0] = -1.0
 
@@ -444,7 +514,7 @@ class TabletopController:
         mo.release()
         st.objects[oid].held = False
         st.held, st.grasp = None, None
-        mo.open_gripper(sc.objects[oid].model.grip_width + 0.03, seconds=0.15)
+        mo.open_gripper(sc.objects[oid].model.grip_width + 2 * GRIP_MARGIN, seconds=0.15)
         mo.line(release + np.array([0, 0, 0.07]), speed=SLOW)
         self.go_rest(mo)
         mo.wait(0.25)
@@ -455,6 +525,13 @@ class TabletopController:
                 sg, R.OBJECT_SLIPPED, f"{oid} did not stay on {rid} (it is on {par})", rid
             )
         return self._ok(sg, f"put {oid} on {rid}", rid)
+
+    def _clear_below(self, oid: str, xy) -> bool:
+        """Open table under ``xy`` (room for ``oid`` to land without touching anything)."""
+        from workbench.sim.tabletop_layout import footprints_on_table
+
+        here = Footprint(np.asarray(xy, dtype=float), radius=object_radius(self.scene, oid))
+        return all(gap(here, f) >= 0.07 for f in footprints_on_table(self.scene, {oid}, 0.25))
 
     def _put_spot(self, oid: str, rid: str) -> tuple[np.ndarray | None, float]:
         sc, st = self.scene, self.state
@@ -522,7 +599,9 @@ class TabletopController:
         target = piece.model.model.open_position if want else 0.0
         sc.hold_joint(pid, target)
         mo.wait(0.35)
-        if abs(sc.joint_position(pid) - target) > 0.12 * max(target, piece.model.model.open_position):
+        if abs(sc.joint_position(pid) - target) > 0.12 * max(
+            target, piece.model.model.open_position
+        ):
             sc.hold_joint(pid, sc.joint_position(pid))
             st.furniture[pid].open = sc.joint_position(pid) > 0.3 * piece.model.model.open_position
             return self._fail(sg, R.TARGET_OCCUPIED, f"something keeps {pid} from moving", pid)
@@ -532,7 +611,9 @@ class TabletopController:
     def _couple(self, pairs, pid: str, off: bool) -> None:
         sc = self.scene
         for a, b in pairs:
-            sc.client.setCollisionFilterPair(sc.arm.body, sc.pieces[pid].body, a, b, 0 if off else 1)
+            sc.client.setCollisionFilterPair(
+                sc.arm.body, sc.pieces[pid].body, a, b, 0 if off else 1
+            )
 
     def _lid(self, mo: Motion, pid: str, want: bool, hooks: Hooks, sg: Subgoal, pairs) -> R | None:
         sc = self.scene
@@ -545,7 +626,10 @@ class TabletopController:
         def point(theta: float, rho: float, off: float) -> np.ndarray:
             u = np.array([math.cos(theta), math.sin(theta)])
             n_in = np.array([math.sin(theta), -math.cos(theta)])
-            x, zz = hinge_local[0] + rho * u[0] + off * n_in[0], hinge_local[2] + rho * u[1] + off * n_in[1]
+            x, zz = (
+                hinge_local[0] + rho * u[0] + off * n_in[0],
+                hinge_local[2] + rho * u[1] + off * n_in[1],
+            )
             return sc.to_world(pid, (x, 0.0, zz))
 
         if want:
@@ -706,8 +790,11 @@ class TabletopController:
                 mo.line(np.array([*(spot - dk * 0.012), push_z]), yaw, speed=SLOW)
             stride = min(0.03, float(np.linalg.norm(err)) + 0.004)
             here = mo.tcp()
-            mo.line(np.array([*(here[:2] + dk * (stride + 0.01)), push_z]), speed=0.12,
-                    hook=lambda f: arrived())
+            mo.line(
+                np.array([*(here[:2] + dk * (stride + 0.01)), push_z]),
+                speed=0.12,
+                hook=lambda f: arrived(),
+            )
         tcp = mo.tcp()
         mo.line(np.array([*(tcp[:2] - d * 0.02), tcp[2]]), speed=SLOW)
         mo.line(mo.tcp() + np.array([0, 0, 0.08]), speed=FAST)

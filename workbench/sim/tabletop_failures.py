@@ -21,7 +21,7 @@ from workbench.core.types import FailureReason, Subgoal
 from workbench.sim.tabletop_control import Hooks, TabletopController
 from workbench.sim.tabletop_layout import container_spot
 from workbench.sim.tabletop_motion import Motion
-from workbench.sim.tabletop_scene import quat_yaw, yaw_of
+from workbench.sim.tabletop_scene import quat_yaw
 
 if TYPE_CHECKING:
     from workbench.sim.tabletop import TabletopWorld
@@ -75,10 +75,11 @@ class _Glitch(Hooks):
 class GraspSlip(TabletopFailureKind):
     """``grasp_slip``: the held object slips out of the fingers on the way to a Put.
 
-    Applies to a Put while the gripper holds an object of the Put's type. Between 15 % and 45 %
-    of the transfer (seeded) the assist lets go and the fingers open; the object falls onto
-    whatever is below it. The arm notices the empty gripper on arrival: OBJECT_SLIPPED. The
-    object can be picked up again where it landed.
+    Applies to a Put while the gripper holds an object of the Put's type. From a seeded point
+    between 15 % and 45 % of the transfer on, at the first moment the tool is over open table,
+    the assist lets go and the fingers open; the object falls onto the table. The arm notices the
+    empty gripper on arrival: OBJECT_SLIPPED. The object can be picked up again where it landed.
+    (If the transfer never passes over open table, nothing slips and the kind stays armed.)
     """
 
     name = "grasp_slip"
@@ -167,15 +168,16 @@ class ObjectMoved(TabletopFailureKind):
         return _Moved(rng)
 
 
-def _hiding_places(ctl: TabletopController, oid: str) -> list[tuple[str, np.ndarray]]:
+def _hiding_places(ctl: TabletopController, oid: str) -> list[tuple[str, np.ndarray, float]]:
     sc, st = ctl.scene, ctl.state
     out = []
     for pid in sorted(sc.pieces):
         if not sc.pieces[pid].openable or pid == st.objects[oid].parent:
             continue
-        spot = container_spot(sc, pid, oid, st.children(pid), 0.0)
+        grip = sc.objects[oid].model.grip_width / 2
+        spot = container_spot(sc, pid, oid, st.children(pid), grip)
         if spot is not None:
-            out.append((pid, spot.position))
+            out.append((pid, spot.position, spot.yaw))
     return out
 
 
@@ -187,18 +189,18 @@ class _Moved(Hooks):
         places = _hiding_places(ctl, instance)
         if not places:
             return
-        pid, pos = places[int(self.rng.integers(len(places)))]
+        pid, pos, yaw = places[int(self.rng.integers(len(places)))]
         sc, st = ctl.scene, ctl.state
         if ctl.is_open(pid):
             sc.set_joint(pid, 0.0)
             st.furniture[pid].open = False
-            pos = container_spot(sc, pid, instance, st.children(pid), 0.0)
-            if pos is None:
+            grip = sc.objects[instance].model.grip_width / 2
+            spot = container_spot(sc, pid, instance, st.children(pid), grip)
+            if spot is None:
                 return
-            pos = pos.position
-        _, quat = sc.pose(instance)
+            pos, yaw = spot.position, spot.yaw
         z = float(pos[2]) + sc.objects[instance].model.half[2] + 0.001
-        sc.set_pose(instance, (pos[0], pos[1], z), quat_yaw(yaw_of(quat)))
+        sc.set_pose(instance, (pos[0], pos[1], z), quat_yaw(yaw))
         st.objects[instance].parent = pid
         st.touched.update({instance, pid})
         self.detail = f"{instance} was moved into {pid} (closed)"

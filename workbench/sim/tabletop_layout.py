@@ -92,6 +92,12 @@ def object_radius(scene: TabletopScene, oid: str) -> float:
     return math.hypot(om.half[0], om.half[1]) if om.kind == "block" else om.half[0]
 
 
+def packed_radius(scene: TabletopScene, oid: str) -> float:
+    """Radius an object takes in a box or the drawer, where blocks sit square to the walls."""
+    om = scene.objects[oid].model
+    return om.half[0] + 0.002 if om.kind == "block" else object_radius(scene, oid)
+
+
 def _on_table(scene: TabletopScene, poly: np.ndarray, margin: float = 0.03) -> bool:
     t = scene.spec.table
     lo = np.array(t.center) - np.array(t.size) / 2 + margin
@@ -245,21 +251,26 @@ def table_spot(
 def container_spot(
     scene: TabletopScene, pid: str, oid: str, contents: list[str], grip_half: float
 ) -> Spot | None:
-    """The interior point of a box, the drawer or the plate with most room for ``oid``."""
+    """The interior point of a box, the drawer or the plate with most room for ``oid`` and for
+    the fingers around it (open by :data:`GRIP_MARGIN` each side, as for the Pickup that may
+    come later), and the tool yaw that gives them the most room."""
+    from workbench.sim.tabletop_robot import FINGER, GRIP_MARGIN
+
     piece = scene.pieces[pid]
     pm = piece.model
     link = pm.spot_link
     cx = float(np.mean([s[0] for s in pm.spots]))
     z = pm.spots[0][2]
     hx, hy = pm.inner
-    rad = object_radius(scene, oid)
+    rad = packed_radius(scene, oid)
     walled = piece.type != "Plate"
-    finger = grip_half + 0.013
+    reach = grip_half + GRIP_MARGIN + FINGER[0]
+    finger_centre = grip_half + GRIP_MARGIN + FINGER[0] / 2
     taken = []
     for other in contents:
         pos, _ = scene.pose(other)
-        taken.append((pos[:2], object_radius(scene, other)))
-    best: tuple[float, float, np.ndarray, float] | None = None
+        taken.append((pos[:2], packed_radius(scene, other)))
+    best: tuple[tuple[float, float, float], np.ndarray, float] | None = None
     _, piece_yaw = scene.piece_frame(pid)
     for lx in np.arange(-hx, hx + 1e-9, 0.01):
         for ly in np.arange(-hy, hy + 1e-9, 0.01):
@@ -267,27 +278,33 @@ def container_spot(
                 continue
             if not walled and math.hypot(lx, ly) > hx * 0.75:
                 continue
-            along = None
-            for axis, (a, b, h) in enumerate(((lx, ly, hx), (ly, lx, hy))):
-                if not walled or abs(a) + finger <= h - 0.002:
-                    along = axis
-                    break
-                _ = b
-            if along is None:
-                continue
             w = scene.to_world(pid, (cx + lx, ly, z), link)
-            clear = min(
-                (float(np.linalg.norm(w[:2] - t)) - rad - r for t, r in taken), default=1.0
-            )
+            clear = min((float(np.linalg.norm(w[:2] - t)) - rad - r for t, r in taken), default=1.0)
             if clear < 0.006:
                 continue
-            score = (min(clear, 1.0), -math.hypot(lx, ly))
-            if best is None or score > best[:2]:
-                yaw = piece_yaw + (0.0 if along == 0 else math.pi / 2)
-                best = (score[0], score[1], w, yaw)
+            for axis in (0, 1):
+                a, b = (lx, ly) if axis == 0 else (ly, lx)
+                ha, hb = (hx, hy) if axis == 0 else (hy, hx)
+                slack = 1.0
+                if walled:
+                    slack = min(ha - abs(a) - reach, hb - abs(b) - FINGER[1] / 2)
+                    if slack < 0.002:
+                        continue
+                yaw = piece_yaw + (0.0 if axis == 0 else math.pi / 2)
+                d = np.array([math.cos(yaw), math.sin(yaw)])
+                fingers = [w[:2] + sgn * finger_centre * d for sgn in (1, -1)]
+                f_clear = min(
+                    (float(np.linalg.norm(f - t)) - r - 0.012 for f in fingers for t, r in taken),
+                    default=1.0,
+                )
+                if f_clear < 0.004:
+                    continue
+                score = (min(clear, f_clear, 1.0), min(slack, 0.03), -math.hypot(lx, ly))
+                if best is None or score > best[0]:
+                    best = (score, w, yaw)
     if best is None:
         return None
-    return Spot(best[2], best[3])
+    return Spot(best[1], best[2])
 
 
 __all__ = ["Footprint", "Spot", "container_spot", "gap", "place_all", "table_spot", "TABLE_ID"]

@@ -14,6 +14,7 @@ when the gripper opens.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable
 
@@ -73,7 +74,9 @@ class Motion:
             if piece.joint is not None:
                 name = piece.model.model.articulation or "joint"
                 joints[pid] = {name: round(sc.joint_position(pid), 5)}
-        return MotionFrame(t=round(self.state.clock, 4), bodies=bodies, joints=joints, target=self.target)
+        return MotionFrame(
+            t=round(self.state.clock, 4), bodies=bodies, joints=joints, target=self.target
+        )
 
     def emit(self, force: bool = False) -> None:
         if self.on_motion is None:
@@ -164,9 +167,7 @@ class Motion:
             self.settle_arm()
         return ok
 
-    def arc(
-        self, goal, yaw: float, speed: float = 0.7, hook: StepHook | None = None
-    ) -> None:
+    def arc(self, goal, yaw: float, speed: float = 0.7, hook: StepHook | None = None) -> None:
         """Move the tcp around the robot's base (radius, angle and height interpolated) to
         ``goal``: the arm swings across without dipping, and never passes over its own base."""
         base = self.arm.base_pos
@@ -265,10 +266,8 @@ class Motion:
     def release(self) -> None:
         cid = getattr(self.state, "constraint", None)
         if cid is not None:
-            try:
+            with contextlib.suppress(Exception):  # already removed with a restored state
                 self.scene.client.removeConstraint(cid)
-            except Exception:  # noqa: BLE001, S110 - already removed with a restored state
-                pass
             self.state.constraint = None
 
 

@@ -50,6 +50,10 @@ FINGER = (0.012, 0.022, 0.06)
 TCP_Z = PALM[2] + FINGER[2] - 0.016
 """Tool-centre point along the approach axis from the flange: 1.6 cm above the fingertips."""
 FINGERTIP_BELOW_TCP = PALM[2] + FINGER[2] - TCP_Z
+PALM_ABOVE_TCP = TCP_Z - PALM[2]
+GRIP_MARGIN = 0.009
+"""How far (each side) the fingers open beyond an object before closing on it."""
+"""Height of the palm's underside above the tcp."""
 
 
 @dataclass(frozen=True)
@@ -213,7 +217,9 @@ def _write_urdf(directory: Path, keep: float) -> Path:
     mesh_dir.mkdir(parents=True, exist_ok=True)
     parts: list[str] = ['<?xml version="1.0"?>', '<robot name="ur5e">']
     for name, rgba in materials.items():
-        parts.append(f'<material name="{name}"><color rgba="{" ".join(map(str, rgba))}"/></material>')
+        parts.append(
+            f'<material name="{name}"><color rgba="{" ".join(map(str, rgba))}"/></material>'
+        )
 
     def body(el: ET.Element, parent: str | None, cls: str) -> None:
         cls = el.get("childclass", cls)

@@ -10,6 +10,7 @@ the real body must not be teleported mid-motion).
 
 from __future__ import annotations
 
+import contextlib
 import math
 import tempfile
 from dataclasses import dataclass
@@ -322,10 +323,10 @@ class TabletopScene:
             -1,
             lateralFriction=0.9,
             spinningFriction=0.002,
-            rollingFriction=0.0015 if om.kind == "ball" else 0.0005,
+            rollingFriction=0.008 if om.kind == "ball" else 0.0005,
             restitution=0.0,
             linearDamping=0.05,
-            angularDamping=0.3 if om.kind == "ball" else 0.1,
+            angularDamping=0.8 if om.kind == "ball" else 0.1,
         )
         self.objects[oid] = Obj(oid, typ, om, body, rgba)
         self.body_instance[body] = oid
@@ -409,10 +410,8 @@ class TabletopScene:
 
     def close(self) -> None:
         for client in (self.client, self.arm.twin_client):
-            try:
+            with contextlib.suppress(Exception):  # already gone
                 client.disconnect()
-            except Exception:  # noqa: BLE001, S110 - already gone
-                pass
 
 
 __all__ = ["DT", "ROBOT_ID", "TABLE_ID", "Arm", "Obj", "Piece", "TabletopScene", "down_quat"]

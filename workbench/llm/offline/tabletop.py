@@ -18,7 +18,7 @@ import re
 from typing import Any
 
 from workbench.core.types import Detection, Subgoal
-from workbench.llm.offline.canonical import parse_call, render_plan
+from workbench.llm.offline.canonical import find_calls, parse_call, render_plan
 from workbench.llm.offline.replan import revise
 from workbench.llm.offline.tabletop_language import (
     COLOUR_ORDER,
@@ -55,7 +55,9 @@ def handles(inputs: dict[str, Any], dets: list[Detection]) -> bool:
 
 def _types(inputs: dict[str, Any]) -> list[str]:
     raw = str(inputs.get("objects", "") or "")
-    types = [t.strip() for t in re.split(r"[,\n]", raw) if t.strip() and not t.strip().startswith("(")]
+    types = [
+        t.strip() for t in re.split(r"[,\n]", raw) if t.strip() and not t.strip().startswith("(")
+    ]
     return types or sorted(TABLETOP_TYPES)
 
 
@@ -133,9 +135,13 @@ def write_std(reading: Reading) -> str:
         pairs.append(("Where must each object end up?", "; ".join(finals) + "."))
     needs_open = []
     for op in ops:
-        if op.kind == "place" and op.target and is_container(op.target):
-            if op.target not in needs_open:
-                needs_open.append(op.target)
+        if (
+            op.kind == "place"
+            and op.target
+            and is_container(op.target)
+            and op.target not in needs_open
+        ):
+            needs_open.append(op.target)
     closes = [op.obj for op in ops if op.kind == "close"]
     opens = [op.obj for op in ops if op.kind == "open" and op.explicit]
     if needs_open or closes or opens:
@@ -187,7 +193,9 @@ def write_cot(reading: Reading) -> str:
     for stack in reading.stacks:
         lines.append(f"The stack goes from the bottom up: {', '.join(stack)}.")
     lines.extend(reading.notes)
-    lines.append("Boxes and the drawer must be opened, with an empty gripper, before a Put into them.")
+    lines.append(
+        "Boxes and the drawer must be opened, with an empty gripper, before a Put into them."
+    )
     lines.append("So the steps are: " + "; ".join(_sequence(reading.ops)) + ".")
     return "\n".join(lines)
 
@@ -267,15 +275,40 @@ def answer_tp(inputs: dict[str, Any], use_qa: bool) -> str:
 
 
 def answer_replan(inputs: dict[str, Any]) -> str:
+    completed = str(inputs.get("completed", ""))
     steps = revise(
         str(inputs.get("plan", "")),
         str(inputs.get("failed_index", "1")),
         str(inputs.get("feedback", "")),
         str(inputs.get("observed", "")),
         str(inputs.get("subgoal", "")),
-        str(inputs.get("completed", "")),
+        completed,
     )
+    steps = _reclose(steps, completed)
     return render_plan(steps) if steps else "No steps remain: the task is complete."
+
+
+def _reclose(steps: list[Subgoal], completed: str) -> list[Subgoal]:
+    """A box or drawer the plan closed on purpose and a search now opens again is closed again
+    once the found object has been put down (closing needs an empty gripper), unless something
+    still goes into it later."""
+    closed_on_purpose: set[str] = set()
+    for sg in find_calls(completed or ""):
+        if sg.action == "Close":
+            closed_on_purpose.add(sg.object)
+        elif sg.action == "Open":
+            closed_on_purpose.discard(sg.object)
+    out = list(steps)
+    k = 0
+    while k < len(out) and out[k].action == "Open":
+        k += 1
+    reopened = [s.object for s in out[:k] if s.object in closed_on_purpose]
+    if not reopened or k >= len(out) or out[k].action not in ("Pickup", "Push"):
+        return out
+    put = next((j for j in range(k + 1, len(out)) if out[j].action == "Put"), len(out) - 1)
+    later = {s.receptacle for s in out[put:] if s.action == "Put"}
+    closes = [Subgoal(action="Close", object=c) for c in reopened if c not in later]
+    return out[: put + 1] + closes + out[put + 1 :]
 
 
 # ----------------------------------------------------------------------------- vision
@@ -301,7 +334,14 @@ def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     """Judge a failed tabletop subgoal against what the overview frame shows."""
     sg = parse_call(subgoal_text or "")
     if sg is None:
-        return Seen(None, subgoal_text, False, False, f"I cannot read the step {subgoal_text!r}.", "unreadable")
+        return Seen(
+            None,
+            subgoal_text,
+            False,
+            False,
+            f"I cannot read the step {subgoal_text!r}.",
+            "unreadable",
+        )
     seen: dict[str, list[Detection]] = {}
     for d in dets:
         seen.setdefault(d.type, []).append(d)
@@ -315,48 +355,155 @@ def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
         if r not in seen:
             closed = _closed_containers(seen, r)
             if closed and not is_container(r):
-                return Seen(sg, r, False, False, f"No {r} is visible, but the {closed[0]} is closed; the {r} may be inside.", "hidden", container=closed[0], **base)
-            return Seen(sg, r, False, False, f"I cannot see {_a(r)} on the table.", "not_visible", **base)
+                return Seen(
+                    sg,
+                    r,
+                    False,
+                    False,
+                    f"No {r} is visible, but the {closed[0]} is closed; the {r} may be inside.",
+                    "hidden",
+                    container=closed[0],
+                    **base,
+                )
+            return Seen(
+                sg, r, False, False, f"I cannot see {_a(r)} on the table.", "not_visible", **base
+            )
         if o not in holding:
             if holding:
-                return Seen(sg, r, True, False, f"The gripper holds the {holding[0]}, not the {o}.", "wrong_held", **base)
+                return Seen(
+                    sg,
+                    r,
+                    True,
+                    False,
+                    f"The gripper holds the {holding[0]}, not the {o}.",
+                    "wrong_held",
+                    **base,
+                )
             where = " It lies on the table." if o in seen else ""
-            return Seen(sg, r, True, False, f"Nothing is in the gripper; the {o} is not held.{where}", "dropped", **{**base, "held": []})
+            return Seen(
+                sg,
+                r,
+                True,
+                False,
+                f"Nothing is in the gripper; the {o} is not held.{where}",
+                "dropped",
+                **{**base, "held": []},
+            )
         if is_container(r) and _attr(seen[r], "open") is False:
             what = "drawer" if r == "Drawer" else "lid"
-            return Seen(sg, r, True, False, f"The {r}'s {what} is closed, so nothing can go in.", "closed", **base)
-        return Seen(sg, r, True, True, f"The {o} is in the gripper and the {r} is visible and ready.", **base)
+            return Seen(
+                sg,
+                r,
+                True,
+                False,
+                f"The {r}'s {what} is closed, so nothing can go in.",
+                "closed",
+                **base,
+            )
+        return Seen(
+            sg,
+            r,
+            True,
+            True,
+            f"The {o} is in the gripper and the {r} is visible and ready.",
+            **base,
+        )
     if o not in seen and not (act == "Pickup" and o in holding):
         closed = _closed_containers(seen, o)
         if closed and act in ("Pickup", "Push"):
-            return Seen(sg, o, False, False, f"No {o} is visible, but the {closed[0]} is closed; the {o} may be inside.", "hidden", container=closed[0], **base)
-        return Seen(sg, o, False, False, f"I cannot see {_a(o)} on the table.", "not_visible", **base)
+            return Seen(
+                sg,
+                o,
+                False,
+                False,
+                f"No {o} is visible, but the {closed[0]} is closed; the {o} may be inside.",
+                "hidden",
+                container=closed[0],
+                **base,
+            )
+        return Seen(
+            sg, o, False, False, f"I cannot see {_a(o)} on the table.", "not_visible", **base
+        )
     if act == "Pickup":
         if o in holding:
-            return Seen(sg, o, True, False, f"The gripper already holds the {o}.", "already_held", **base)
+            return Seen(
+                sg, o, True, False, f"The gripper already holds the {o}.", "already_held", **base
+            )
         if holding:
-            return Seen(sg, o, True, False, f"The gripper is full: it holds the {holding[0]}.", "hands_full", **base)
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The gripper is full: it holds the {holding[0]}.",
+                "hands_full",
+                **base,
+            )
         if o in ("Table", "Plate", "Drawer") or o.endswith("Box"):
-            return Seen(sg, o, True, False, f"The {o} is fixed to the table and cannot be picked up.", "not_pickupable", **base)
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The {o} is fixed to the table and cannot be picked up.",
+                "not_pickupable",
+                **base,
+            )
         return Seen(sg, o, True, True, f"The {o} is visible and the gripper is empty.", **base)
     if act in ("Open", "Close"):
         want = act == "Open"
         if _attr(seen[o], "open") is want:
-            return Seen(sg, o, True, False, f"The {o} is already {'open' if want else 'closed'}.", "already_open" if want else "already_closed", **base)
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The {o} is already {'open' if want else 'closed'}.",
+                "already_open" if want else "already_closed",
+                **base,
+            )
         if holding:
-            return Seen(sg, o, True, False, f"The gripper holds the {holding[0]}; opening and closing need it empty.", "hands_full", **base)
-        return Seen(sg, o, True, True, f"The {o} is visible and {'closed' if want else 'open'}.", **base)
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The gripper holds the {holding[0]}; opening and closing need it empty.",
+                "hands_full",
+                **base,
+            )
+        return Seen(
+            sg, o, True, True, f"The {o} is visible and {'closed' if want else 'open'}.", **base
+        )
     if act == "Push":
         if holding:
-            return Seen(sg, o, True, False, f"The gripper holds the {holding[0]}; pushing needs it empty.", "hands_full", **base)
+            return Seen(
+                sg,
+                o,
+                True,
+                False,
+                f"The gripper holds the {holding[0]}; pushing needs it empty.",
+                "hands_full",
+                **base,
+            )
         r = sg.receptacle
         if r and r not in seen:
-            return Seen(sg, r, False, False, f"I cannot see {_a(r)} to push the {o} against.", "not_visible", **base)
-        return Seen(sg, o, True, True, f"The {o} is visible on the table and the gripper is empty.", **base)
+            return Seen(
+                sg,
+                r,
+                False,
+                False,
+                f"I cannot see {_a(r)} to push the {o} against.",
+                "not_visible",
+                **base,
+            )
+        return Seen(
+            sg, o, True, True, f"The {o} is visible on the table and the gripper is empty.", **base
+        )
     return Seen(sg, o, True, True, f"The {o} is visible.", **base)
 
 
-def feedback_text(seen: Seen) -> str:
+def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
     sg = seen.subgoal
     if sg is None:
         return (
@@ -369,9 +516,16 @@ def feedback_text(seen: Seen) -> str:
         what = f"The {r} is not in view; the closed {c} may hold it."
         todo = f"Insert Put({o}, Table), Open({c}), Pickup({o}) before {s}. Set the {o} down, open the {c}, then pick the {o} up again."
     elif p == "hidden":
-        c = seen.container
-        what = f"The {o} is not in view; the closed {c} may hold it."
-        todo = f"Insert Open({c}) before {s}. Open the {c} first, then try again."
+        by_type: dict[str, list[Detection]] = {}
+        for d in dets or []:
+            by_type.setdefault(d.type, []).append(d)
+        closed = _closed_containers(by_type, o) or [seen.container]
+        opens = ", ".join(f"Open({c})" for c in closed)
+        what = (
+            f"The {o} is not in view; it may be inside one of the closed containers in view "
+            f"({_join(closed)})."
+        )
+        todo = f"Insert {opens} before {s}. Look inside them, then try again."
     elif p == "closed":
         r = seen.target
         what = f"The {r} is closed, so the {o} cannot go in, and opening it needs an empty gripper."
@@ -412,7 +566,8 @@ def answer_validity(inputs: dict[str, Any], dets: list[Detection]) -> str:
 
 
 def answer_feedback(inputs: dict[str, Any], dets: list[Detection]) -> str:
-    return feedback_text(look(str(inputs.get("subgoal", "")), str(inputs.get("held", "")), dets))
+    seen = look(str(inputs.get("subgoal", "")), str(inputs.get("held", "")), dets)
+    return feedback_text(seen, dets)
 
 
 def answer(template: str, inputs: dict[str, Any], dets: list[Detection]) -> str | None:

@@ -79,8 +79,9 @@ _PLURAL = {
 _VERBS: dict[str, str] = {}
 for _v, _words in {
     "place": "put puts place move set drop arrange sort return store pack transfer bring insert "
-    "tidy organize organise stow relocate deposit load fill",
-    "stack": "stack pile nest tower build",
+    "tidy organize organise stow relocate deposit load fill go goes clear",
+    "stack": "stack pile nest tower build make",
+    "none": "leave leaving keep",
     "open": "open uncover",
     "close": "close shut cover",
     "push": "push slide shove nudge",
@@ -115,7 +116,7 @@ _CORRESPONDING = re.compile(
     r"|\b(box|boxes)\s+of\s+(?:its|their)\s+(?:own\s+)?colou?rs?\b"
 )
 _SPLIT = re.compile(
-    r"\s*(?:[.;!?]+\s+|[.;!?]+$|,?\s*\b(?:and\s+then|then|after\s+that|afterwards|after\s+which|"
+    r"\s*(?:[.;:!?]+\s+|[.;:!?]+$|,?\s*\b(?:and\s+then|then|after\s+that|afterwards|after\s+which|"
     r"finally|lastly|next|once\s+done|when\s+done|when\s+that\s+is\s+done|subsequently)\b,?\s*)",
     re.I,
 )
@@ -214,7 +215,9 @@ def mentions(text: str, vocab: set[str], last_kind: str = "") -> list[Mention]:
             kind = last_kind
             if kind:
                 types = _types_of(colours, kind, len(colours) > 1, vocab)
-                out.append(Mention(types, kind, len(colours) > 1, c_start, m.start(), listed=colours))
+                out.append(
+                    Mention(types, kind, len(colours) > 1, c_start, m.start(), listed=colours)
+                )
             colours = []
         _ = i
     if colours and last_kind:
@@ -241,22 +244,62 @@ _VERB_RE = re.compile(r"\b(" + "|".join(sorted(_VERBS, key=len, reverse=True)) +
 _PREP_RE = re.compile(r"\b(" + "|".join(p.replace(" ", r"\s+") for p in _PREPS) + r")\b")
 
 
+def _mask(text: str) -> str:
+    """The clause with order phrases blanked out, so that only destination prepositions remain
+    ("in reverse colour order", "from yellow to red", "at the bottom", "on top")."""
+    cw = "|".join(_COLOUR_WORDS)
+    masked = re.sub(
+        rf"\bfrom\s+(?:the\s+)?({cw})\b(.*?)\bto\b", lambda m: "#" * len(m.group(0)), text
+    )
+    return re.sub(
+        r"\b(?:in|into)\s+(?:the\s+|that\s+|this\s+)?(?:reverse\w*\s+)?(?:color\s+)?order\b"
+        r"|\bin\s+reverse\b|\bon\s+top\b(?!\s+of)"
+        r"|\b(?:at|on|as)\s+the\s+(?:bottom|base|top)\b",
+        lambda m: "#" * len(m.group(0)),
+        masked,
+    )
+
+
 def _split_and(part: str) -> list[str]:
-    """Split on "and" or "," before a new verb, or between two object-destination pairs."""
-    pieces = re.split(r",?\s+\band\b\s+|,\s+", part)
+    """Split on "and" or "," before a new verb, or between two object-destination pairs.
+
+    A piece with neither ("the red block") joins the pair that follows it when the one before
+    is already complete ("on the plate and the red block and the green block in the drawer").
+    """
+    pieces = [p.strip(" ,") for p in re.split(r",?\s+\band\b\s+|,\s+", part)]
+    pieces = [p for p in pieces if p]
+    verb_re = re.compile(r"(?:also\s+|then\s+)?(" + "|".join(_VERBS) + r")\b")
+    glue = re.compile(
+        r"(?:except|but\s+not|apart\s+from|other\s+than|save|with|so\s+that|from|since|because"
+        r"|in\s+(?:that|this|the\s+same|reverse\w*|the\s+reverse\w*)?\s*(?:color\s+)?order"
+        r"|in\s+reverse|bottom\s+to\s+top|top\s+to\s+bottom)\b"
+    )
     out: list[str] = []
-    for piece in pieces:
-        piece = piece.strip(" ,")
-        if not piece:
-            continue
-        starts_verb = bool(re.match(r"(?:also\s+|then\s+)?(" + "|".join(_VERBS) + r")\b", piece))
-        pairish = bool(_PREP_RE.search(piece)) and bool(out) and bool(_PREP_RE.search(out[-1]))
-        if re.match(r"(?:except|but\s+not|apart\s+from|other\s+than|save|with|so\s+that|from)\b", piece):
-            pairish = False
-        if out and not starts_verb and not pairish:
-            out[-1] = f"{out[-1]} and {piece}"
-        else:
+    carry = ""
+    for i, piece in enumerate(pieces):
+        if carry:
+            piece, carry = f"{carry} and {piece}", ""
+        starts_verb = bool(verb_re.match(piece))
+        has_prep = bool(_PREP_RE.search(_mask(piece)))
+        prev_prep = bool(out) and bool(_PREP_RE.search(_mask(out[-1])))
+        if not out or starts_verb:
             out.append(piece)
+        elif glue.match(piece):
+            out[-1] = f"{out[-1]}, {piece}"
+        elif has_prep and prev_prep:
+            out.append(piece)
+        elif (
+            not has_prep
+            and prev_prep
+            and i + 1 < len(pieces)
+            and not verb_re.match(pieces[i + 1])
+            and bool(_PREP_RE.search(_mask(pieces[i + 1])))
+        ):
+            carry = piece
+        else:
+            out[-1] = f"{out[-1]} and {piece}"
+    if carry:
+        out[-1] = f"{out[-1]} and {carry}"
     return out
 
 
@@ -269,8 +312,10 @@ def _verb(clause: str) -> str | None:
         return "place"
     if word in ("lift",) and re.search(r"\blift\s+(?:up\s+)?the\s+lids?\b", clause):
         return "open"
-    if word == "build" and "tower" not in clause and "stack" not in clause:
-        return "place"
+    if word in ("build", "make") and not re.search(r"\b(tower|towers|stack|stacks|pile)\b", clause):
+        return "place" if word == "build" else None
+    if word == "clear" and not _PREP_RE.search(clause):
+        return None
     return _VERBS[word]
 
 
@@ -280,15 +325,19 @@ def _stack_order(objs: list[str], clause: str, listed: list[str]) -> list[str]:
 
     def canon(items: list[str], reverse: bool = False) -> list[str]:
         return sorted(
-            items, key=lambda o: COLOUR_ORDER.index(by_colour[o]) if by_colour[o] else 9, reverse=reverse
+            items,
+            key=lambda o: COLOUR_ORDER.index(by_colour[o]) if by_colour[o] else 9,
+            reverse=reverse,
         )
 
     reverse = bool(re.search(r"\b(reverse|reversed|backwards|inverse|opposite)\b", clause))
-    colour_order = bool(re.search(r"\b(color|rainbow)\s+order\b|\border\s+of\s+color\b|\bby\s+color\b", clause))
+    colour_order = bool(
+        re.search(r"\b(color|rainbow)\s+order\b|\border\s+of\s+color\b|\bby\s+color\b", clause)
+    )
     cw = "|".join(_COLOUR_WORDS)
     m_from = re.search(rf"\bfrom\s+(?:the\s+)?({cw})\b.*?\bto\s+(?:the\s+)?({cw})\b", clause)
     m_bottom = re.search(
-        rf"\b(?:with\s+)?(?:the\s+)?({cw})(?:\s+\w+)?\s+(?:at|on|as)\s+the\s+(bottom|base|top)\b"
+        rf"\b(?:with\s+)?(?:the\s+)?({cw})(?:\s+\w+){{0,3}}?\s+(?:at|on|as)\s+the\s+(bottom|base|top)\b"
         rf"|\b(bottom|base|top)\s+(?:is|being|should\s+be)\s+(?:the\s+)?({cw})\b"
         rf"|\bstarting\s+with\s+(?:the\s+)?({cw})\b"
         rf"|\b({cw})(?:\s+\w+)?\s+(?:on\s+top|first)\b",
@@ -301,6 +350,15 @@ def _stack_order(objs: list[str], clause: str, listed: list[str]) -> list[str]:
         mid = [o for o in objs if o not in first + last]
         ia, ib = COLOUR_ORDER.index(lo), COLOUR_ORDER.index(hi)
         return first + canon(mid, reverse=ia > ib) + last
+    m_pair = re.search(
+        rf"\b({cw})(?:\s+\w+){{0,3}}?\s+(?:at|on|as)\s+the\s+(?:bottom|base)\b.*?\b({cw})(?:\s+\w+){{0,3}}?\s+(?:on\s+top|at\s+the\s+top)\b",
+        clause,
+    )
+    if m_pair:
+        lo, hi = _COLOUR_WORDS[m_pair.group(1)], _COLOUR_WORDS[m_pair.group(2)]
+        first = [o for o in objs if by_colour[o] == lo]
+        last = [o for o in objs if by_colour[o] == hi]
+        return first + canon([o for o in objs if o not in first + last], reverse=reverse) + last
     if m_bottom:
         g = [x for x in m_bottom.groups() if x]
         colour = next(_COLOUR_WORDS[x] for x in g if x in _COLOUR_WORDS)
@@ -329,42 +387,76 @@ def _colour_of(t: str) -> str:
     return next((c for c in COLOUR_ORDER if t.startswith(c)), "")
 
 
-def read_instruction(instruction: str, object_types: list[str]) -> Reading:
-    """The instruction as ops over ``object_types`` (see the module docstring)."""
-    vocab = set(object_types)
-    text = _norm(instruction)
-    reading = Reading()
-    last_objs: list[str] = []
-    last_verb: str | None = None
-    last_dest: str | None = None
-    last_containers: list[str] = []
-    used: set[str] = set()
-    pending_pickup: list[str] = []
-    for clause in _split_clauses(text):
-        reading.clauses.append(clause)
-        verb = _verb(clause) or last_verb
-        if verb is None:
-            continue
+_EXCEPT = re.compile(
+    r"\b(?:except(?:\s+for)?|but\s+not|apart\s+from|other\s+than|save\s+for)\b(.*)$"
+)
+_PRONOUN_DEST = re.compile(
+    r"\s*(?:the\s+)?(?:it|them|there|that(?:\s+one)?|this(?:\s+one)?)\b|\s*$"
+)
+
+
+class _Reader:
+    """Reads clause after clause, remembering what "it", "both", "the other cups" refer to."""
+
+    def __init__(self, vocab: set[str]) -> None:
+        self.vocab = vocab
+        self.reading = Reading()
+        self.last_objs: list[str] = []
+        self.last_verb: str | None = None
+        self.last_dest: str | None = None
+        self.recent: list[str] = []
+        """Boxes and the drawer used since they were last opened or closed explicitly."""
+        self.used: set[str] = set()
+        self.pending: list[str] = []
+        self.last_stack: list[str] = []
+
+    # -- helpers ---------------------------------------------------------------------------
+    def place(self, obj: str, target: str) -> None:
+        _place(self.reading, obj, target, self.pending)
+        if is_container(target) and target not in self.recent:
+            self.recent.append(target)
+
+    def _except(self, clause: str) -> tuple[str, list[str], list[tuple[str, str]]]:
+        m_ex = _EXCEPT.search(clause)
+        if not m_ex:
+            return clause, [], []
+        tail = m_ex.group(1)
+        head_types = [t for m in mentions(clause[: m_ex.start()], self.vocab) for t in m.types]
+        ex_ms = mentions(tail, self.vocab, last_kind=_kind_of(head_types))
+        relative = re.search(r"\b(?:which|that|who)\b", tail)
+        prep = _PREP_RE.search(tail, relative.end() if relative else 0)
         excluded: list[str] = []
-        m_ex = re.search(r"\b(?:except(?:\s+for)?|but\s+not|apart\s+from|other\s+than|save)\b(.*)$", clause)
         extra: list[tuple[str, str]] = []
-        if m_ex:
-            tail = m_ex.group(1)
-            ex_ms = mentions(tail, vocab, last_kind=_kind_of(
-                [t for m in mentions(clause[: m_ex.start()], vocab) for t in m.types]
-            ))
-            relative = re.search(r"\b(?:which|that|who)\b", tail)
-            prep = _PREP_RE.search(tail, relative.end() if relative else 0)
-            for m in ex_ms:
-                if prep is not None and m.start >= prep.start():
-                    if relative is not None and m.types and excluded:
-                        extra.extend((o, m.types[0]) for o in excluded)
-                    continue
-                excluded.extend(m.types)
-            head = clause[: m_ex.start()].strip(" ,")
-            if prep is not None and relative is None:
-                head = f"{head} {tail[prep.start() :]}"
-            clause = head
+        for m in ex_ms:
+            if prep is not None and m.start >= prep.start():
+                if relative is not None and m.types and excluded:
+                    extra.extend((o, m.types[0]) for o in excluded)
+                continue
+            excluded.extend(m.types)
+        head = clause[: m_ex.start()].strip(" ,")
+        if prep is not None and relative is None:
+            head = f"{head} {tail[prep.start() :]}"
+        return head, excluded, extra
+
+    def _special_dest(self, text: str) -> str | None:
+        """ "the top cup", "the bottom one" of the last stack."""
+        m = re.match(r"\s*(?:the\s+)?(top|topmost|upper|bottom|lowest)\s+(?:cup|block|one)\b", text)
+        if m and self.last_stack:
+            return (
+                self.last_stack[-1]
+                if m.group(1) in ("top", "topmost", "upper")
+                else self.last_stack[0]
+            )
+        return None
+
+    # -- one clause ------------------------------------------------------------------------
+    def clause(self, clause: str) -> None:
+        vocab, reading = self.vocab, self.reading
+        reading.clauses.append(clause)
+        verb = _verb(clause) or self.last_verb
+        if verb is None or verb == "none":
+            return
+        clause, excluded, extra = self._except(clause)
         m_out = re.search(r"\bout\s+of\s+(?:the\s+)?([a-z+]+\s+)?(box|drawer)\b", clause)
         if m_out:
             for m in mentions(m_out.group(0), vocab):
@@ -372,82 +464,55 @@ def read_instruction(instruction: str, object_types: list[str]) -> Reading:
                     if is_container(t):
                         reading.ops.append(Op("open", t, explicit=False))
             clause = (clause[: m_out.start()] + clause[m_out.end() :]).strip()
-        ms = mentions(clause, vocab, last_kind=_kind_of(last_objs))
-        cw = "|".join(_COLOUR_WORDS)
-        masked = re.sub(rf"\bfrom\s+(?:the\s+)?({cw})\b(.*?)\bto\b", lambda m: "#" * len(m.group(0)), clause)
-        masked = re.sub(r"\b(?:in|into)\s+(?:the\s+)?(?:reverse\w*\s+)?(?:color\s+)?order\b|\bon\s+top\b(?!\s+of)",
-                        lambda m: "#" * len(m.group(0)), masked)
-        pm = _PREP_RE.search(masked)
+        ms = mentions(clause, vocab, last_kind=_kind_of(self.last_objs))
+        pm = _PREP_RE.search(_mask(clause))
         before = [m for m in ms if pm is None or m.start < pm.start()]
         after = [m for m in ms if pm is not None and m.start >= pm.start()]
-        pron = bool(re.search(r"\b(it|them|those|these|both)\b", clause[: pm.start() if pm else None]))
+        head = clause[: pm.start() if pm else None]
+        pron = bool(re.search(r"\b(it|them|those|these|both|that\s+one|this\s+one)\b", head))
         objs: list[str] = []
         for m in before:
             types = m.types
             if m.plural and re.search(r"\b(other|remaining|rest)\b", clause[: m.end]):
-                types = [t for t in types if t not in used]
+                types = [t for t in types if t not in self.used]
             objs.extend(t for t in types if t not in objs)
         if not objs and pron:
-            objs = list(last_objs)
+            objs = list(self.last_objs)
         objs = [o for o in objs if o not in excluded]
         if verb in ("open", "close"):
-            targets = [t for t in objs if t in vocab and (t.endswith("Box") or t == "Drawer")]
-            if not targets and pron:
-                targets = list(last_containers)
-            if not targets and re.search(r"\b(them|everything|all)\b", clause):
-                targets = sorted(t for t in vocab if t.endswith("Box") or t == "Drawer")
-            for t in targets:
-                reading.ops.append(Op(verb, t))
-            if targets:
-                last_containers = targets
-            last_verb = verb
-            continue
+            self._open_close(verb, clause, objs, before, pron)
+            return
         dest_m = after[0] if after else None
         dest: str | None = None
         corr = dest_m is not None and dest_m.corresponding
-        if dest_m is not None and not corr:
+        rest = clause[pm.end() :] if pm is not None else ""
+        special = self._special_dest(rest) if pm is not None else None
+        if special:
+            dest = special
+        elif dest_m is not None and not corr:
             dest = dest_m.types[0] if dest_m.types else None
-        elif dest_m is None and pm is not None and re.match(
-            r"\s*(?:the\s+)?(?:it|them|there|that)\b", clause[pm.end() :]
-        ):
-            dest = last_containers[0] if last_containers else last_dest
-        if verb == "pickup" and dest_m is None:
+        elif dest_m is None and pm is not None and _PRONOUN_DEST.match(rest):
+            dest = self._pronoun_dest(objs)
+        if corr and not objs:
+            bare = next((m for m in before if not m.listed and m.kind in ("Block", "Cup")), None)
+            if bare is not None:
+                objs = [f"{c}{bare.kind}" for c in COLOUR_ORDER if f"{c}{bare.kind}" in vocab]
+        objs = [o for o in objs if not (is_container(o) or o in ("Table", "Plate"))]
+        if verb == "pickup" and dest_m is None and dest is None:
             for o in objs:
                 reading.ops.append(Op("pickup", o))
-                pending_pickup.append(o)
-            last_objs, last_verb = objs, verb
-            used.update(objs)
-            continue
+                self.pending.append(o)
+            self._done(objs, verb)
+            return
         if verb == "push":
-            target = dest
-            if target is None and dest_m is None and re.search(r"\bforward|\baway\b|\bahead\b", clause):
-                target = None
             for o in objs:
-                reading.ops.append(Op("push", o, target))
-            last_objs, last_verb = objs, verb
-            used.update(objs)
-            continue
+                reading.ops.append(Op("push", o, dest))
+            self._done(objs, verb)
+            return
         if verb == "stack":
-            listed = before[0].listed if before else []
-            base = dest
-            if objs and len(objs) == 1 and base:
-                _place(reading, objs[0], base, pending_pickup)
-            elif objs:
-                order = _stack_order(objs, clause, listed)
-                if base and base in order:
-                    order.remove(base)
-                    order = [base, *order]
-                    base = None
-                reading.stacks.append(order)
-                if base:
-                    _place(reading, order[0], base, pending_pickup)
-                for below, above in zip(order, order[1:], strict=False):
-                    _place(reading, above, below, pending_pickup)
-            last_objs, last_verb = objs, verb
-            used.update(objs)
-            continue
-        if not objs:
-            continue
+            self._stack(objs, dest, clause, before)
+            self._done(objs, verb)
+            return
         for o in objs:
             target = dest
             if corr and dest_m is not None:
@@ -458,26 +523,88 @@ def read_instruction(instruction: str, object_types: list[str]) -> Reading:
                         f"corresponding {dest_m.kind.lower()} and stays where it is."
                     )
                     continue
-            if target is None and dest_m is None and last_dest and verb == "place":
-                target = last_dest
+            if target is None and dest_m is None and self.last_dest and verb == "place":
+                target = self.last_dest
             if target is None or target == o:
                 continue
-            _place(reading, o, target, pending_pickup)
-            last_dest = target if not corr else None
+            self.place(o, target)
+            self.last_dest = target if not corr else None
         for o, t in extra:
-            _place(reading, o, t, pending_pickup)
+            self.place(o, t)
             objs.append(o)
-        if dest and (dest.endswith("Box") or dest == "Drawer"):
-            last_containers = [dest]
-        elif corr:
-            last_containers = [
-                f"{_colour_of(o)}{dest_m.kind}"
-                for o in objs
-                if dest_m is not None and f"{_colour_of(o)}{dest_m.kind}" in vocab
-            ]
-        last_objs, last_verb = objs, verb
-        used.update(objs)
-    return reading
+        self._done(objs, verb)
+
+    def _pronoun_dest(self, objs: list[str]) -> str | None:
+        """ "in it", "on it", "inside": the object just handled, if things can go in or on it,
+        else the box or drawer last used."""
+        for o in reversed(self.last_objs):
+            if o not in objs and (o.endswith(("Cup", "Block")) or is_container(o) or o == "Plate"):
+                return o
+        if self.recent:
+            return self.recent[-1]
+        return self.last_dest
+
+    def _open_close(self, verb: str, clause: str, objs: list[str], before, pron: bool) -> None:
+        targets = [t for t in objs if t in self.vocab and is_container(t)]
+        both = bool(re.search(r"\b(both|the\s+two|them|those|these)\b", clause))
+        explicit = [
+            t for m in before if m.listed or not m.plural for t in m.types if is_container(t)
+        ]
+        if both and self.recent and not explicit:
+            kinds = {m.kind for m in before}
+            pool = [t for t in self.recent if not kinds or any(t.endswith(k) for k in kinds)]
+            targets = pool[-2:] if re.search(r"\b(both|the\s+two)\b", clause) else pool
+        elif not targets and pron and self.recent:
+            targets = [self.recent[-1]]
+        elif not targets and re.search(r"\b(everything|all)\b", clause):
+            targets = sorted(t for t in self.vocab if is_container(t))
+        if verb == "close" and not targets and self.recent and re.search(r"\b(it|lid)\b", clause):
+            targets = [self.recent[-1]]
+        for t in targets:
+            self.reading.ops.append(Op(verb, t))
+        self.recent = [r for r in self.recent if r not in targets]
+        if verb == "open":
+            self.recent.extend(targets)
+        self.last_verb = verb
+
+    def _stack(self, objs: list[str], base: str | None, clause: str, before) -> None:
+        listed = before[0].listed if before else []
+        if objs and len(objs) == 1 and base:
+            self.place(objs[0], base)
+            self.last_stack = [base, objs[0]]
+            return
+        if not objs:
+            return
+        order = _stack_order(objs, clause, listed)
+        if base and base in order:
+            order.remove(base)
+            order = [base, *order]
+            base = None
+        if base and base.endswith(("Cup", "Block")) and base not in order:
+            self.reading.stacks.append([base, *order])
+            chain = [base, *order]
+        else:
+            self.reading.stacks.append(order)
+            chain = order
+            if base:
+                self.place(order[0], base)
+        for below, above in zip(chain, chain[1:], strict=False):
+            self.place(above, below)
+        self.last_stack = chain
+
+    def _done(self, objs: list[str], verb: str) -> None:
+        if objs:
+            self.last_objs = list(objs)
+        self.last_verb = verb
+        self.used.update(objs)
+
+
+def read_instruction(instruction: str, object_types: list[str]) -> Reading:
+    """The instruction as ops over ``object_types`` (see the module docstring)."""
+    reader = _Reader(set(object_types))
+    for clause in _split_clauses(_norm(instruction)):
+        reader.clause(clause)
+    return reader.reading
 
 
 def _kind_of(objs: list[str]) -> str:
