@@ -112,7 +112,7 @@ def page(server: WorkbenchApp, browser_context) -> object:
 
 
 def text_input(page, label: str):
-    """The input inside the innermost viser row whose label is ``label`` (RECIPES.md)."""
+    """The input inside the innermost viser row whose label is ``label``."""
     row = page.locator("div.mantine-Flex-root").filter(has=page.get_by_text(label, exact=True)).last
     return row.locator("input:not([type=hidden]), textarea").first
 
