@@ -124,6 +124,10 @@ class TabletopWorld:
         sc, ctl = self.scene, self.controller
         Motion(sc, self.state, None, None).release()
         sc.client.restoreState(sc.pristine)
+        # One step with every object parked apart drops the contact caches of the last layout,
+        # so that the same seed settles the same way whatever ran before.
+        sc.client.stepSimulation()
+        sc.client.restoreState(sc.pristine)
         rng = np.random.default_rng(int(seed))
         place_all(sc, rng)
         st = TabletopState(seed=int(seed))
