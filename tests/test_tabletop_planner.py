@@ -88,7 +88,9 @@ def test_no_corresponding_box_is_noted_not_invented() -> None:
 
 def test_goal_conditions_follow_the_last_place_and_the_asked_states() -> None:
     conds = goal_conditions(
-        read_instruction("Put the ball in the red cup, then put it in the drawer and close it.", TYPES).ops
+        read_instruction(
+            "Put the ball in the red cup, then put it in the drawer and close it.", TYPES
+        ).ops
     )
     assert {"object": "Ball", "parent": "Drawer"} in conds
     assert {"object": "Drawer", "state": "closed"} in conds
@@ -118,7 +120,11 @@ def test_validity_and_feedback_read_the_frame() -> None:
         type="RedBox", instance="RedBox_1", bbox=(0, 0, 9, 9), pixels=80, attributes={"open": False}
     )
     held = Detection(
-        type="RedBlock", instance="RedBlock_1", bbox=(0, 0, 3, 3), pixels=20, attributes={"held": True}
+        type="RedBlock",
+        instance="RedBlock_1",
+        bbox=(0, 0, 3, 3),
+        pixels=20,
+        attributes={"held": True},
     )
     inputs = {"subgoal": "Put(RedBlock, RedBox)", "held": "RedBlock", "instruction": DONE}
     assert "Verdict: invalid" in answer("validity", inputs, [box, held])
@@ -166,7 +172,10 @@ def run(tabletop, tmp_path):
     def go(instruction: str, **kw):
         cfg = EpisodeConfig(scene=SCENE, instruction=instruction, **kw)
         runner = EpisodeRunner(
-            cfg, world=tabletop, model=model, session_dir=tmp_path / f"s{len(list(tmp_path.iterdir()))}"
+            cfg,
+            world=tabletop,
+            model=model,
+            session_dir=tmp_path / f"s{len(list(tmp_path.iterdir()))}",
         )
         return runner.run(), runner
 
