@@ -38,7 +38,6 @@ robot:
   position: [0.0, -0.08]
   yaw_deg: 90
   rest_tcp: [0.0, 0.2, 0.42]
-  speed: 0.7
 
 cameras:
   overview: {eye: [0.0, 0.86, 2.1], target: [0.0, 0.3, 0.75], fov_deg: 50}

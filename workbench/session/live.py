@@ -62,6 +62,7 @@ from workbench.session.live_items import (
     failure_kinds,
     scene_geometry,
     scene_ids,
+    wrist_frame,
 )
 from workbench.session.runner import (
     EpisodeConfig,
@@ -451,7 +452,12 @@ class LiveSession:
                 rgb, detections = obs.rgb, list(obs.detections)
             except Exception:  # noqa: BLE001
                 logger.exception("observe failed")
-        shown = WorldShown(parts, rgb, detections, reset=reset)
+        try:
+            wrist = wrist_frame(world)
+        except Exception:  # noqa: BLE001 - the wrist view is nice to have, not essential
+            logger.exception("the wrist camera failed")
+            wrist = None
+        shown = WorldShown(parts, rgb, detections, reset=reset, wrist=wrist)
         if frame:
             self.last_world = shown
         self._publish(shown)

@@ -67,6 +67,9 @@ class SceneGeometry:
     """``workbench.sim.JointInfo``-like: instance, name, kind, parent/child link, origin, axis."""
     movable_types: set[str] = field(default_factory=set)
     """Types that can move (pickupable objects); the agent moves too. The rest is fixed."""
+    robots: list[Any] = field(default_factory=list)
+    """``workbench.sim.tabletop_view.RobotView``-like: a robot drawn from its URDF (instance,
+    urdf, position, orientation, joints), moved by ``joints[instance]`` of motion events."""
 
 
 @dataclass(frozen=True)
@@ -102,6 +105,8 @@ class WorldShown:
     detections: list[Detection] = field(default_factory=list)
     reset: bool = True
     """True when this follows a reset: the browser clears the episode's panels."""
+    wrist: Any = None
+    """The wrist camera's frame ``(h, w, 3)`` uint8, for worlds that have one (the tabletop)."""
     kind: str = "world"
 
 
@@ -130,8 +135,22 @@ def scene_geometry(world: Any) -> SceneGeometry | None:
     if not callable(meshes):
         return None
     joints = getattr(world, "articulations", None)
+    robots = getattr(world, "robots", None)
     movable = set(world.vocabulary().pickupable_types)
-    return SceneGeometry(list(meshes()), list(joints()) if callable(joints) else [], movable)
+    return SceneGeometry(
+        list(meshes()),
+        list(joints()) if callable(joints) else [],
+        movable,
+        list(robots()) if callable(robots) else [],
+    )
+
+
+def wrist_frame(world: Any) -> Any:
+    """The wrist camera's frame, if the world has a wrist camera (else ``None``)."""
+    names = getattr(world, "camera_names", None)
+    if not callable(names) or "wrist" not in names():
+        return None
+    return world.observe("wrist").rgb
 
 
 def current_parts(world: Any) -> list[Any] | None:

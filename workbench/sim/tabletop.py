@@ -39,9 +39,10 @@ from workbench.core.types import (
     Vocabulary,
 )
 from workbench.core.world import MotionCallback
+from workbench.sim import tabletop_view
 from workbench.sim.goals import View, evaluate_goal
 from workbench.sim.state import ArmedFailure, FurnState, ObjState
-from workbench.sim.tabletop_camera import TabletopCameras
+from workbench.sim.tabletop_camera import CAMERAS, TabletopCameras
 from workbench.sim.tabletop_control import NEAR, TabletopController, TabletopState
 from workbench.sim.tabletop_layout import gap, place_all
 from workbench.sim.tabletop_motion import Motion
@@ -81,6 +82,7 @@ class TabletopWorld:
         self.cameras = TabletopCameras(self.scene, width, height)
         self.controller = TabletopController(self.scene, self.cameras)
         self._closed = False
+        self._link_meshes: dict[tuple[str, str], list] = {}
 
     # ------------------------------------------------------------------ protocol
     @property
@@ -295,6 +297,23 @@ class TabletopWorld:
         if not self._closed:
             self._closed = True
             self.scene.close()
+
+    # ------------------------------------------------------------------ for viewers
+    def meshes(self) -> list:
+        """Every mesh part with its current pose (table, piece links, objects; not the robot)."""
+        return tabletop_view.meshes(self)
+
+    def articulations(self) -> list:
+        """The lid and drawer joints, so a viewer can pose links from ``MotionFrame.joints``."""
+        return tabletop_view.articulations(self)
+
+    def robots(self) -> list[tabletop_view.RobotView]:
+        """The UR5e as a URDF, its base pose and joint angles (``MotionFrame.joints["ur5e"]``)."""
+        return tabletop_view.robots(self)
+
+    def camera_names(self) -> tuple[str, ...]:
+        """The cameras :meth:`observe` can render (the first is the planner's)."""
+        return CAMERAS
 
 
 def initial_open(spec: TabletopSceneSpec, seed: int) -> dict[str, bool]:

@@ -25,7 +25,7 @@ CUP_R, CUP_H, CUP_WALL, CUP_BASE = 0.036, 0.07, 0.005, 0.006
 BALL_R = 0.024
 PLATE_R, PLATE_H = 0.095, 0.014
 
-BOX_OUT, BOX_H, BOX_WALL, BOX_FLOOR = 0.18, 0.075, 0.008, 0.006
+BOX_OUT, BOX_H, BOX_WALL, BOX_FLOOR = 0.18, 0.082, 0.008, 0.006
 LID_T, TAB = 0.008, (0.026, 0.05)
 """Lid thickness; the tab's ``(reach out of the front, width)``."""
 LID_OPEN = math.radians(102.0)

@@ -11,8 +11,6 @@ box or the drawer, ``held`` for an object in the gripper. The robot itself is ne
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from workbench.core.types import Detection
@@ -179,12 +177,4 @@ class TabletopCameras:
         return out
 
 
-def look_at_matrix(eye, target) -> list[float]:  # pragma: no cover - convenience for scripts
-    fwd = np.asarray(target, dtype=float) - np.asarray(eye, dtype=float)
-    fwd /= max(float(np.linalg.norm(fwd)), 1e-9)
-    up = [0.0, 0.0, 1.0] if abs(fwd[2]) < 0.99 else [0.0, 1.0, 0.0]
-    return list(p.computeViewMatrix(list(eye), list(target), up))
-
-
-_ = math
 __all__ = ["CAMERAS", "TabletopCameras", "colour_name"]

@@ -2,8 +2,10 @@
 
 Each action checks what a robot could check before it moves (something in the gripper, a target
 it can see, a type that can take the object), then moves through Cartesian waypoints solved by IK
-at collision-aware heights: up to a transfer height above everything along the way, across in
-joint space, down in straight lines, and back to the rest pose. Grasps close the fingers for real
+at collision-aware heights: up to a transfer height above everything along the way, around the
+robot's base at that height (radius, angle and height interpolated, so the arm never dips or
+crosses its own base), down in straight lines, and back to the rest pose. Pushes are closed-loop:
+the fingers re-aim behind the object every few centimetres. Grasps close the fingers for real
 and add the fixed-constraint assist once both touch; lids and the drawer are driven by their
 joints along the arc or line the gripper follows. Failures are real and typed:
 ``GRASP_MISSED`` (the fingers closed on nothing), ``OBJECT_SLIPPED`` (the object is not where it

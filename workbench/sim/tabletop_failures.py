@@ -192,7 +192,9 @@ class _Moved(Hooks):
         pid, pos, yaw = places[int(self.rng.integers(len(places)))]
         sc, st = ctl.scene, ctl.state
         if ctl.is_open(pid):
-            sc.set_joint(pid, 0.0)
+            # Driven shut (not teleported), so that what is inside rides along.
+            sc.hold_joint(pid, 0.0, force=60.0)
+            Motion(sc, st, None, instance).wait(0.45)
             st.furniture[pid].open = False
             grip = sc.objects[instance].model.grip_width / 2
             spot = container_spot(sc, pid, instance, st.children(pid), grip)

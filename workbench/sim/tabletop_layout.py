@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from workbench.core.errors import SceneFileError
-from workbench.sim.tabletop_scene import TABLE_ID, TabletopScene, quat_yaw
+from workbench.sim.tabletop_scene import TabletopScene, quat_yaw, yaw_of
 
 
 @dataclass(frozen=True)
@@ -201,8 +201,6 @@ def footprints_on_table(
     out = [Footprint(scene.arm.base_pos[:2], radius=robot_radius)]
     for pid, piece in scene.pieces.items():
         pos, quat = scene.pose(pid)
-        from workbench.sim.tabletop_scene import yaw_of
-
         out.append(Footprint(pos[:2], poly=piece_polygon(piece.model.extent, pos, yaw_of(quat))))
     for oid in scene.objects:
         if oid in exclude:
@@ -307,4 +305,4 @@ def container_spot(
     return Spot(best[1], best[2])
 
 
-__all__ = ["Footprint", "Spot", "container_spot", "gap", "place_all", "table_spot", "TABLE_ID"]
+__all__ = ["Footprint", "Spot", "container_spot", "gap", "packed_radius", "place_all", "table_spot"]

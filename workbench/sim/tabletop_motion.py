@@ -158,7 +158,7 @@ class Motion:
         """Move the tcp along a straight line to ``goal`` (pointing down, turning to ``yaw``)."""
         start, _ = self.arm.fk(self.q_cmd)
         yaw0 = self._yaw_of(self.q_cmd)
-        yaw1 = yaw0 if yaw is None else _nearest_yaw(yaw, yaw0)
+        yaw1 = yaw0 if yaw is None else nearest_yaw(yaw, yaw0)
         qs = self.plan_line(start, goal, yaw0, yaw1, self.q_cmd)
         dist = float(np.linalg.norm(np.asarray(goal) - start))
         seconds = max(dist / speed, abs(_wrap(yaw1 - yaw0)) / 2.5, 0.05)
@@ -173,7 +173,7 @@ class Motion:
         base = self.arm.base_pos
         start = self.tcp()
         yaw0 = self._yaw_of(self.q_cmd)
-        yaw1 = _nearest_yaw(yaw, yaw0)
+        yaw1 = nearest_yaw(yaw, yaw0)
         r0, r1 = (float(np.linalg.norm(np.asarray(v[:2]) - base[:2])) for v in (start, goal))
         a0 = math.atan2(start[1] - base[1], start[0] - base[0])
         a1 = a0 + _wrap(math.atan2(goal[1] - base[1], goal[0] - base[0]) - a0)
@@ -275,7 +275,7 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def _nearest_yaw(yaw: float, ref: float) -> float:
+def nearest_yaw(yaw: float, ref: float) -> float:
     """The gripper is symmetric under a half turn: the equivalent yaw nearest ``ref``."""
     best = yaw
     for k in (-2, -1, 0, 1, 2):
@@ -285,4 +285,4 @@ def _nearest_yaw(yaw: float, ref: float) -> float:
     return best
 
 
-__all__ = ["Motion", "Unreachable"]
+__all__ = ["Motion", "Unreachable", "nearest_yaw"]

@@ -52,6 +52,20 @@ class TabletopState(WorldState):
     """Missed grasps per object since it was last held (a redo turns the gripper)."""
 
 
+def arc_points(base, a, b, n: int = 24) -> list[np.ndarray]:
+    """Points (xy) of the path around ``base`` from ``a`` to ``b``: radius and angle change
+    linearly, as in :meth:`~workbench.sim.tabletop_motion.Motion.arc`."""
+    base = np.asarray(base, dtype=float)
+    r0, r1 = (float(np.linalg.norm(np.asarray(v) - base)) for v in (a, b))
+    a0 = math.atan2(a[1] - base[1], a[0] - base[0])
+    a1 = a0 + (math.atan2(b[1] - base[1], b[0] - base[0]) - a0 + math.pi) % (2 * math.pi) - math.pi
+    out = []
+    for s in np.linspace(0.0, 1.0, n):
+        r, ang = r0 + (r1 - r0) * s, a0 + (a1 - a0) * s
+        out.append(base + r * np.array([math.cos(ang), math.sin(ang)]))
+    return out
+
+
 class TabletopQueries:
     """Read-only questions about one tabletop scene and its logical state."""
 
@@ -142,9 +156,13 @@ class TabletopQueries:
             o.parent, o.region = par, link
 
     def safe_z(self, a, b, held: str | None, extra: float = 0.0) -> float:
-        """Tcp height that clears everything near the segment ``a``-``b`` (xy)."""
+        """Tcp height that clears everything near the path from ``a`` to ``b``: the arc around
+        the robot's base that :meth:`Motion.arc` follows (and the straight segment)."""
         sc = self.scene
         a, b = np.asarray(a[:2], dtype=float), np.asarray(b[:2], dtype=float)
+        path = [a + (b - a) * s for s in np.linspace(0.0, 1.0, 9)] + arc_points(
+            sc.arm.base_pos[:2], a, b
+        )
         reach = 0.1 + (object_radius(sc, held) if held else 0.0)
         top = sc.table_z
         for iid in list(sc.objects) + list(sc.pieces):
@@ -155,9 +173,8 @@ class TabletopQueries:
                 continue
             centre = (lo[:2] + hi[:2]) / 2
             half = float(np.linalg.norm(hi[:2] - lo[:2])) / 2
-            ab = b - a
-            t = float(np.clip(np.dot(centre - a, ab) / max(float(np.dot(ab, ab)), 1e-9), 0, 1))
-            if float(np.linalg.norm(centre - (a + t * ab))) <= half + reach:
+            near = min(float(np.linalg.norm(centre - pt)) for pt in path)
+            if near <= half + reach:
                 top = max(top, float(hi[2]))
         below = FINGERTIP_BELOW_TCP
         if held:

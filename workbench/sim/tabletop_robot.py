@@ -142,7 +142,11 @@ def _decimated(src: Path, dst: Path, keep: float) -> None:
             mesh = trimesh.Trimesh(pts, faces, process=False)
         except ImportError:  # the full mesh renders too, only slower
             pass
-    mesh.export(dst, file_type="obj", include_normals=False, include_color=False)
+    # Written aside and renamed, so that another process building the same cache never reads a
+    # half-written mesh.
+    tmp = dst.with_name(f".{dst.name}.{os.getpid()}.tmp")
+    mesh.export(tmp, file_type="obj", include_normals=False, include_color=False)
+    tmp.replace(dst)
 
 
 # ----------------------------------------------------------------------------- URDF writing
@@ -305,7 +309,7 @@ def _write_urdf(directory: Path, keep: float) -> Path:
     body(base, None, "main")
     parts.append("</robot>")
     path = directory / "ur5e_gripper.urdf"
-    tmp = path.with_suffix(".tmp")
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     tmp.write_text("\n".join(parts), encoding="utf-8")
     tmp.replace(path)
     return path

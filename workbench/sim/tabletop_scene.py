@@ -100,8 +100,6 @@ class Arm:
         self.tcp = names.index("tcp_joint")
         self.camera_link = names.index("wrist_camera_joint")
         self.palm_link = names.index("palm_joint")
-        self.finger_links = list(self.fingers)
-        self.links = [i for i in range(self._n())]
         self.link_names = [client.getJointInfo(self.body, i)[12].decode() for i in range(self._n())]
         for j in self.arm + self.fingers:
             client.changeDynamics(self.body, j, linearDamping=0.0, angularDamping=0.0)
@@ -323,7 +321,7 @@ class TabletopScene:
             -1,
             lateralFriction=0.9,
             spinningFriction=0.002,
-            rollingFriction=0.008 if om.kind == "ball" else 0.0005,
+            rollingFriction={"ball": 0.008, "cup": 0.004}.get(om.kind, 0.0005),
             restitution=0.0,
             linearDamping=0.05,
             angularDamping=0.8 if om.kind == "ball" else 0.1,

@@ -67,8 +67,6 @@ class RobotSpec(_Strict):
     """World yaw of the URDF root (the arm's zero pan direction); 90 faces the workspace (+y)."""
     rest_tcp: tuple[float, float, float] = (0.0, 0.2, 0.42)
     """Where the tool waits between subgoals, relative to the base, pointing down."""
-    speed: Positive = 0.7
-    """Cartesian speed of free moves (m/s); approaches and lifts go at a third of it."""
 
 
 class CameraSpec(_Strict):

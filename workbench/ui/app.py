@@ -218,6 +218,8 @@ class WorkbenchApp:
                 self.scene_view.show_parts(it.parts)
             if it.rgb is not None:
                 self.camera.show(it.rgb, it.detections, "now")
+            if getattr(it, "wrist", None) is not None:
+                self.camera.show_wrist(it.wrist)
             self.reasoning.handle(it)
             return
         if kind == "episode":

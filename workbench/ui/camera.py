@@ -85,6 +85,9 @@ class CameraPanel:
         self.image = gui.add_image(blank, label=None, format="jpeg", jpeg_quality=85)
         self.caption = gui.add_markdown("_no frame yet_")
         self.frames_shown = 0
+        self.wrist = gui.add_image(blank, label="Wrist camera", format="jpeg", jpeg_quality=80)
+        self.wrist.visible = False
+        self.wrist_shown = 0
 
     def show(
         self,
@@ -98,3 +101,12 @@ class CameraPanel:
         self.image.image = draw_detections(rgb, detections, highlight=highlight)
         self.caption.content = caption(detections, step)
         self.frames_shown += 1
+
+    def show_wrist(self, rgb: np.ndarray | None) -> None:
+        """The wrist camera's frame beside the overview (worlds with a wrist camera only)."""
+        if rgb is None:
+            return
+        self.wrist.image = cv2.resize(rgb, (DISPLAY_WIDTH // 2, DISPLAY_WIDTH * 3 // 8))
+        if not self.wrist.visible:
+            self.wrist.visible = True
+        self.wrist_shown += 1

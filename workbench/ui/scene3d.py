@@ -12,6 +12,7 @@ Nothing here calls the simulator.
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from typing import Any
@@ -26,6 +27,7 @@ FOLLOW_TURN_RAD = math.radians(15)
 WALL_CUTAWAY_M = 0.35
 """Walls are drawn this high, so that no wall hides the room from the camera."""
 _EPS = 1e-5
+logger = logging.getLogger(__name__)
 
 
 def _wxyz(q: Any) -> tuple[float, float, float, float]:
@@ -84,6 +86,8 @@ class SceneView:
         self.scene.add_light_ambient("/lights/ambient", intensity=0.9)
         self.scene.add_light_directional("/lights/sun", intensity=1.2, position=(2.0, -3.0, 6.0))
         self._links: dict[tuple[str, str], _Link] = {}
+        self._robots: dict[str, tuple[Any, Any, tuple[str, ...], dict[str, float]]] = {}
+        """Instance -> (base frame, ViserUrdf, actuated joint names, last joint values)."""
         self._joints: dict[tuple[str, str], Any] = {}
         self._joint_values: dict[tuple[str, str], float] = {}
         self._tops: dict[str, float] = {}
@@ -120,6 +124,9 @@ class SceneView:
         if self._static is not None:
             self._static.remove()
             self._static = None
+        for frame, _, _, _ in self._robots.values():
+            frame.remove()
+        self._robots.clear()
         self._links.clear()
         self._joints.clear()
         self._joint_values.clear()
@@ -149,6 +156,11 @@ class SceneView:
                     if p.instance != "room":
                         top = float(np.asarray(p.mesh.bounds)[1][2] + p.position[2])
                         self._tops[p.instance] = max(self._tops.get(p.instance, -1e9), top)
+            if self._bounds is None:
+                # No room (a tabletop): frame everything that is drawn.
+                for p in geometry.parts:
+                    lo_hi = np.asarray(p.mesh.bounds, dtype=float) + np.asarray(p.position)
+                    self._room_bounds(lo_hi.astype(np.float32), tf.SE3.identity())
             if static:
                 merged = trimesh.util.concatenate(static)
                 self._static = self.scene.add_mesh_trimesh(
@@ -156,9 +168,49 @@ class SceneView:
                 )
             for j in geometry.joints:
                 self._joints[(j.instance, j.name)] = j
+            for robot in getattr(geometry, "robots", None) or ():
+                self._add_robot(robot)
             agent = self._links.get(("agent", "base"))
             if agent is not None and agent.frame is not None:
                 self._add_camera(agent)
+
+    def _add_robot(self, robot: Any) -> None:
+        """A robot drawn from its URDF (viser's ``ViserUrdf``) under a frame at its base pose."""
+        from pathlib import Path
+
+        try:
+            from viser.extras import ViserUrdf
+        except ImportError:  # pragma: no cover - viser always ships its extras
+            return
+        frame = self.scene.add_frame(
+            f"/world/{_node(robot.instance)}",
+            show_axes=False,
+            position=tuple(float(v) for v in robot.position),
+            wxyz=_wxyz(robot.orientation),
+        )
+        try:
+            urdf = ViserUrdf(self.server, Path(robot.urdf), root_node_name=frame.name)
+        except Exception:  # noqa: BLE001 - yourdfpy missing or a mesh it cannot read
+            logger.exception("the robot's URDF could not be shown")
+            frame.remove()
+            return
+        names = tuple(urdf.get_actuated_joint_names())
+        self._robots[robot.instance] = (frame, urdf, names, {})
+        self._set_robot(robot.instance, dict(robot.joints))
+
+    def _set_robot(self, instance: str, values: dict[str, Any]) -> bool:
+        entry = self._robots.get(instance)
+        if entry is None:
+            return False
+        _, urdf, names, last = entry
+        changed = {
+            n: float(v) for n, v in values.items() if abs(last.get(n, math.inf) - float(v)) > _EPS
+        }
+        if not changed and last:
+            return True
+        last.update(changed)
+        urdf.update_cfg(np.array([last.get(n, 0.0) for n in names], dtype=float))
+        return True
 
     def _world_mesh(self, part: Any) -> trimesh.Trimesh:
         """A part's mesh in world coordinates, flat-shaded, coloured per face."""
@@ -296,6 +348,8 @@ class SceneView:
                 if name == "agent":
                     self._track_agent(p, q)
             for inst, values in (joints or {}).items():
+                if self._set_robot(inst, values):
+                    continue
                 for jname, q in values.items():
                     self._set_joint(inst, jname, float(q))
             self._mark(target)

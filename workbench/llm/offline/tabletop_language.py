@@ -32,6 +32,7 @@ from workbench.core.types import Subgoal
 from workbench.llm.offline.tabletop_words import (
     COLOUR_ORDER,
     PREP_RE,
+    VERB_RE,
     colour_of,
     mask_order_phrases,
     mentions,
@@ -87,6 +88,7 @@ class _Reader:
         self.used: set[str] = set()
         self.pending: list[str] = []
         self.last_stack: list[str] = []
+        self.last_verb_word = ""
 
     # -- helpers ---------------------------------------------------------------------------
     def place(self, obj: str, target: str) -> None:
@@ -130,7 +132,13 @@ class _Reader:
     # -- one clause ------------------------------------------------------------------------
     def clause(self, clause: str) -> None:
         vocab, reading = self.vocab, self.reading
-        reading.clauses.append(clause)
+        said = VERB_RE.search(clause)
+        if said:
+            self.last_verb_word = said.group(1)
+            reading.clauses.append(clause)
+        else:
+            # "... and the blue block in the blue box": the verb carries over.
+            reading.clauses.append(f"{self.last_verb_word} {clause}".strip())
         verb = verb_of(clause) or self.last_verb
         if verb is None or verb == "none":
             return
