@@ -94,6 +94,45 @@ def test_cli_plans_json_on_a_slice_of_the_shared_data(tmp_path) -> None:
     assert all(isinstance(v, int) for v in out["errors"].values())
 
 
+def test_knife_habit_decides_only_where_the_knife_is_laid_down(tmp_path) -> None:
+    cool = ["Open", "Fridge", None], ["Put", "AppleSliced", "Fridge"], ["Close", "Fridge", None]
+    expert = [
+        ["Pickup", "Knife", None],
+        ["Slice", "Apple", None],
+        ["Open", "Fridge", None],
+        ["Put", "Knife", "Fridge"],
+        ["Close", "Fridge", None],
+        ["Pickup", "AppleSliced", None],
+        *cool,
+        ["Open", "Fridge", None],
+        ["Pickup", "AppleSliced", None],
+        ["Close", "Fridge", None],
+        ["Put", "AppleSliced", "DiningTable"],
+    ]
+    record = {
+        "id": "made-up#0",
+        "task_type": "Cool",
+        "instruction": "Leave a chilled slice of apple on the dining table.",
+        "expert_subgoals": expert,
+    }
+    data = tmp_path / "one.jsonl"
+    data.write_text(json.dumps(record) + "\n")
+    out = {}
+    for habit in ("expert", "feasible"):
+        rep = tmp_path / habit
+        p = wb(
+            "eval", "plans", "--dataset", str(data), "--knife-habit", habit, "--report", str(rep)
+        )
+        assert p.returncode == 0, p.stderr[-2000:]
+        report = json.loads((rep / "report.json").read_text())
+        assert report["model"]["knife_habit"] == habit
+        out[habit] = report["episodes"][0]
+    assert out["expert"]["exact"] and out["expert"]["predicted"] == expert
+    assert not out["feasible"]["exact"] and out["feasible"]["relaxed"]
+    put_knife = [s for s in out["feasible"]["predicted"] if s[0] == "Put" and s[1] == "Knife"]
+    assert put_knife and put_knife[0][2] != "Fridge"
+
+
 @needs_data
 def test_cli_report_dir_writes_json_markdown_and_png(tmp_path) -> None:
     out = tmp_path / "rep"

@@ -80,6 +80,7 @@ def test_the_arm_moves_grasps_and_places_in_the_3d_view(tmp_path: Path) -> None:
             np.linalg.norm(np.asarray(block.pose.translation())[:2] - np.asarray(plate)[:2]) < 0.1
         )
         assert app.camera.wrist_shown >= 2
+        assert "RedBlock in/on Plate" in app.reasoning._goal, "the goal shows its conditions"
     finally:
         live.close()
         app.close()

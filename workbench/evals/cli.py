@@ -63,9 +63,12 @@ def cmd_plans(args: argparse.Namespace) -> int:
     from workbench.evals.plans import PlanEvalConfig, evaluate_plans
 
     records = load_records(args.dataset, args.limit)
+    model = _model_dict(args)
+    if model.get("provider") == "offline":
+        model["knife_habit"] = args.knife_habit
     cfg = PlanEvalConfig(
         variant=args.variant,
-        model=_model_dict(args),
+        model=model,
         prompts_dir=args.prompts_dir,
         fewshot=fewshot_from_args(args),
     )
@@ -113,6 +116,13 @@ def register(sub: Any) -> None:
     pl = evs.add_parser("plans", help="static plans for ALFRED records against the expert's")
     pl.add_argument("--dataset", required=True, help="a JSONL file of ALFRED-format records")
     pl.add_argument("--limit", type=int)
+    pl.add_argument(
+        "--knife-habit",
+        choices=("expert", "feasible"),
+        default="expert",
+        help="offline backend: lay the knife down where the ALFRED expert most often does "
+        "(expert, the default here) or only where the simulator accepts a knife (feasible)",
+    )
     _common(pl)
     pl.set_defaults(func=cmd_plans)
 

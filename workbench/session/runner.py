@@ -67,6 +67,9 @@ class ModelConfig(BaseModel):
     chunk_delay_s: float = 0.0
     """For ``offline`` and ``replay``: pause between streamed chunks (the browser uses it to show
     streaming)."""
+    knife_habit: str | None = None
+    """For ``offline``: where plans lay the knife down after slicing (``feasible``, the default,
+    or ``expert``: the ALFRED expert's habit, for plan-accuracy studies)."""
     cache_dir: str | None = None
     """Answer repeated calls from a response cache in this directory (evaluations turn it on)."""
 
@@ -410,7 +413,7 @@ def build_model(cfg: ModelConfig) -> ChatModel:
     from workbench.llm.registry import make_model
 
     fields = {
-        "offline": ("chunk_delay_s",),
+        "offline": ("chunk_delay_s", "knife_habit"),
         "openai": ("base_url", "model", "vision_model", "temperature", "max_tokens", "stream"),
         "replay": ("session", "chunk_delay_s"),
     }.get(cfg.provider, ())

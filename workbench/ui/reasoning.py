@@ -31,6 +31,18 @@ PURPOSE_TITLES = {
 _TAIL_ORDER = 1e9
 
 
+def condition_text(c: dict[str, Any]) -> str:
+    """One explicit goal condition in words: ``RedBlock in/on RedBox``, ``Ball against Drawer``."""
+    obj = str(c.get("object", "?"))
+    if c.get("parent"):
+        return f"{obj} in/on {c['parent']}"
+    if c.get("near"):
+        return f"{obj} against {c['near']}"
+    if c.get("state"):
+        return f"{obj} {c['state']}"
+    return obj
+
+
 class StreamedText:
     """A model reply inside ``container``: one element per finished line plus a live tail."""
 
@@ -260,6 +272,11 @@ class ReasoningPanel:
 
     def _on_goal(self, e: Any) -> None:
         g = e.goal
+        if g.get("conditions"):
+            text = "; ".join(condition_text(c) for c in g["conditions"])
+            self._goal = f"**Goal ({escape(e.source)}):** {escape(text)}"
+            self._render_header()
+            return
         bits = [
             g.get("task_type", ""),
             g.get("object_target", "") + (" (sliced)" if g.get("object_sliced") else ""),
