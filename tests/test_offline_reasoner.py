@@ -161,6 +161,47 @@ READINGS = [
     ("Drop the keys on the night stand", "Pick", "KeyChain", False, "", "SideTable"),
     ("Plcae the spatual in the drawr", "Pick", "Spatula", False, "", "Drawer"),
     ("Put a chiled tomatoe on the tabel", "Cool", "Tomato", False, "", "DiningTable"),
+    # a glass takes a butter knife, not a large knife
+    (
+        "Set a glass with a knife in it on the dining table",
+        "Stack",
+        "ButterKnife",
+        False,
+        "Cup",
+        "DiningTable",
+    ),
+    # a slice word between the object and "in it"
+    (
+        "Set a metal pan a tomato slice in it on the stove",
+        "Stack",
+        "Tomato",
+        True,
+        "Pan",
+        "StoveBurner",
+    ),
+    # a knife named along with something it cuts: a piece is wanted
+    ("Bring a potato and a knife to the counter.", "Pick", "Potato", True, "", "CounterTop"),
+    # a second state verb names where the object ends up
+    ("Warm a mug and then chill it.", "Heat", "Mug", False, "", "Fridge"),
+    ("Cool an egg and microwave it", "Cool", "Egg", False, "", "Microwave"),
+    # into the fridge and out again is cooling
+    ("Put the bowl in the fridge and then take it out", "Cool", "Bowl", False, "", "CounterTop"),
+    # the container carries the object into the appliance
+    ("Microwave an egg in a bowl", "Stack", "Egg", False, "Bowl", "Microwave"),
+    ("Cool an apple slice in a bowl", "Stack", "Apple", True, "Bowl", "Fridge"),
+    ("Put a chilled potato in a pot in the fridge", "Stack", "Potato", False, "Pot", "Fridge"),
+    # "it" is the container moved before
+    ("Carry a bowl to the desk, then put the watch in it", "Stack", "Watch", False, "Bowl", "Desk"),
+    # to box or pack a thing is to put it in a box
+    ("Box up a watch and set it on the dresser", "Stack", "Watch", False, "Box", "Dresser"),
+    ("Pack the cell phone and put it on the bed", "Stack", "CellPhone", False, "Box", "Bed"),
+    # a large spoon is a ladle
+    ("Put the big spoon in the sink", "Pick", "Ladle", False, "", "SinkBasin"),
+    # a misspelt "with"
+    ("Place a mug whit a pencil in it on the desk", "Stack", "Pencil", False, "Mug", "Desk"),
+    # a place that cannot take the object: the surface the words meant
+    ("Leave the soap bottle on the sink", "Pick", "SoapBottle", False, "", "CounterTop"),
+    ("Set two credit cards on the cabinet", "Pick Two", "CreditCard", False, "", "Dresser"),
 ]
 
 
@@ -180,6 +221,36 @@ def test_interpret_reads_paraphrases(
         mrecep,
     ), a.cues
     assert (a.toggle_target if task == "Examine" else a.parent_target) == place, a.cues
+
+
+def test_cutting_inside_a_container_joined_by_as_well_as() -> None:
+    a = interpret("Put a tomato in a bowl on the counter as well as slice it.", VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target, a.cut_in_container) == (
+        "Stack",
+        "Tomato",
+        "Bowl",
+        True,
+    ), a.cues
+    assert [str(s) for s in build_plan(a, VOCAB)] == [
+        "Pickup(Bowl)",
+        "Put(Bowl, CounterTop)",
+        "Pickup(Tomato)",
+        "Put(Tomato, Bowl)",
+        "Pickup(Knife)",
+        "Slice(Tomato)",
+    ]
+
+
+def test_a_container_carried_into_an_appliance_is_planned_as_a_stack() -> None:
+    a = interpret("Microwave an egg in a bowl", VOCAB)
+    assert [str(s) for s in build_plan(a, VOCAB)] == [
+        "Pickup(Egg)",
+        "Put(Egg, Bowl)",
+        "Pickup(Bowl)",
+        "Open(Microwave)",
+        "Put(Bowl, Microwave)",
+        "Close(Microwave)",
+    ]
 
 
 def test_grounding_follows_the_scene_vocabulary() -> None:

@@ -19,13 +19,15 @@ from workbench.llm.offline import lexicon as lx
 from workbench.llm.offline.language import (
     ADJECTIVES,
     NUMBER_WORDS,
+    SLICE_NOUNS,
     Grounder,
     Mention,
     find_mentions,
     repair,
+    singular,
     tokenize,
 )
-from workbench.llm.offline.reading import DEST_ROLES, Reading
+from workbench.llm.offline.reading import APPLIANCE_OF, DEST_ROLES, DIRECTIONAL, Reading
 
 TASK_TYPES: tuple[str, ...] = ("Pick", "Examine", "Clean", "Heat", "Cool", "Pick Two", "Stack")
 """ALFRED's seven task types (``DOMAIN.md`` §2)."""
@@ -36,6 +38,7 @@ _WITH_WORDS = ("with", "containing", "holding", "carrying")
 _PUSH_VERBS = lx.words("push pushing slide sliding shove nudge")
 _TWO_WORDS = lx.words("both two 2 pair another each all")
 _CUT_VERBS = lx.words("slice cut chop dice")
+_PACK_VERBS = lx.words("pack packs packing packed boxing boxed")
 
 
 @dataclass(frozen=True)
@@ -90,10 +93,25 @@ def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> Ta
             guess is kept when the scene lacks a type, so the planner can flag it).
     """
     g = Grounder.of(tuple(object_types))
-    tokens, fixed = repair(tokenize(instruction), g)
+    tokens, fixed = repair(_plain_conjunctions(tokenize(instruction)), g)
     reading = _Interpreter(instruction, tokens, find_mentions(tokens, g, fixed), g)
     reading.cues += [f"read '{orig}' as '{tokens[i]}'" for i, orig in sorted(fixed.items())]
     return reading.analyse()
+
+
+def _plain_conjunctions(tokens: list[str]) -> list[str]:
+    """ "as well as" and "plus" join things or actions as "and" does ("cut it as well as chill
+    it", "a knife plus a slice")."""
+    out: list[str] = []
+    j = 0
+    while j < len(tokens):
+        if tokens[j : j + 3] == ["as", "well", "as"]:
+            out.append("and")
+            j += 3
+            continue
+        out.append("and" if tokens[j] == "plus" else tokens[j])
+        j += 1
+    return out
 
 
 class _Interpreter(Reading):
@@ -114,6 +132,17 @@ class _Interpreter(Reading):
         state = self._state()
         if stack and (stack[2] == "strong" or not state):
             return self._stacked(stack[0], stack[1], slicing)
+        if stack and state in APPLIANCE_OF:
+            dest = self._stack_place(stack[0], stack[1])
+            if dest is not None and dest.type == self.g.best(APPLIANCE_OF[state]):
+                self.cues.append(
+                    f"the {stack[1].phrase} goes into the {dest.phrase}, which {state.lower()}s it"
+                )
+                return self._stacked(stack[0], stack[1], slicing)
+        if state in ("Heat", "Cool"):
+            held = self._state_in_container(state)
+            if held is not None:
+                return self._stacked(held[0], held[1], slicing, parent=held[2])
         if state:
             return self._placed(state, self.target(slicing), slicing)
         two = self._two()
@@ -230,21 +259,93 @@ class _Interpreter(Reading):
             (m.start, typ, f"it goes into the {m.phrase} and then on elsewhere → {typ.lower()}")
             for typ, m in self.intermediates()
         ]
+        out = self._taken_out_of_fridge()
+        if out is not None:
+            found.append((out.start, "Cool", f"it goes into the {out.phrase} and out again → cool"))
+            self.taken_out = True
         if not found:
             return None
         found.sort()
         self.cues.append(found[0][2])
+        self.then_state = self._later_state_verb(found[0][1])
         return found[0][1]
+
+    then_state = ""
+    """A second state change named by a later verb ("chill the tomato and heat it"): its
+    appliance is where the object goes when no place is named."""
+    taken_out = False
+    """The object is put in the fridge and taken out again ("... in the fridge and take it out")."""
+
+    def _later_state_verb(self, first: str) -> str:
+        for c in self.clauses:
+            if c.kind != "state":
+                continue
+            for words, typ in ((lx.HEAT_WORDS, "Heat"), (lx.COOL_WORDS, "Cool")):
+                if (c.verb in words or (typ == "Heat" and c.verb == "microwave")) and typ != first:
+                    return typ
+        return ""
+
+    def _taken_out_of_fridge(self) -> Mention | None:
+        """ "put the pan in the fridge and take it out": the fridge is visited, not the goal."""
+        fridge = self.g.best("Fridge")
+        for m in self.mentions:
+            c = self.clause(m)
+            if m.type != fridge or m.prep not in DEST_ROLES or c.kind != "put":
+                continue
+            for k in self.clauses[c.index + 1 :]:
+                words = self.tokens[k.start : k.end]
+                if k.kind == "take" and "out" in words or (k.verb == "remove" and "it" in words):
+                    return m
+        return None
+
+    def _state_in_container(self, state: str) -> tuple[Mention, Mention, str] | None:
+        """ "microwave a potato in a bowl", "chill a slice of tomato in a bowl": the container
+        carries the object into the appliance."""
+        appliance = self.g.best(APPLIANCE_OF[state])
+        ms = self.mentions
+        for i, m in enumerate(ms[1:], 1):
+            o = ms[i - 1]
+            c = self.clause(m)
+            if (
+                m.type not in af.MOVABLE_RECEPTACLES
+                or not (m.prep == "in" or (m.prep == "on" and m.type == "Plate"))
+                or c.kind != "state"
+                or self.clause(o).index != c.index
+                or not self.is_object(o)
+                or o.prep is not None
+            ):
+                continue
+            if any(
+                r.start > m.end
+                and self.is_place(r)
+                and r.prep in DEST_ROLES
+                and r.type != appliance
+                for r in ms
+            ):
+                continue  # the container goes somewhere else
+            if self._fits(o, m):
+                self.cues.append(
+                    f"'{o.phrase} {m.prep_word} the {m.phrase}': the {m.phrase} carries it into the {appliance}"
+                )
+                return o, m, appliance
+        return None
 
     def _placed(self, ttype: str, target: Mention | None, slicing: bool) -> TaskAnalysis:
         dest = self.destination(ttype, target)
+        if dest is not None and self.taken_out and dest.type == self.g.best("Fridge"):
+            dest = None  # taken out of the fridge again: it ends elsewhere
         if dest is not None:
             parent = dest.type
+        elif self.then_state:
+            parent = self.g.best(APPLIANCE_OF[self.then_state])
+            self.cues.append(f"then {self.then_state.lower()}ed → it goes to the {parent}")
         else:
             parent, why = self.fallback_destination(target.type if target else "")
             self.cues.append(why)
         t_type = self.ground_target(target, ttype, parent)
         sliced = bool(target and t_type in af.SLICEABLE and (slicing or target.sliced))
+        if t_type:
+            parent = self.taking_place(parent, f"{t_type}Sliced" if sliced else t_type)
         if sliced and ttype == "Pick":
             self.cues.append(f"a slice of {t_type} is wanted → slice it first")
         return self._analysis(
@@ -328,9 +429,80 @@ class _Interpreter(Reading):
                 if hit:
                     return hit
             if m.prep is None:
-                hit = self._moved_together(i)
+                hit = self._moved_together(i) or self._put_in_it(i)
                 if hit:
                     return hit
+        return self._boxed()
+
+    def _put_in_it(self, i: int) -> tuple[Mention, Mention, str] | None:
+        """ "take a plate to the table and put the keys on it": a later clause puts an object in
+        or on the container moved before (*it* is the container)."""
+        ms = self.mentions
+        m = ms[i]
+        c = self.clause(m)
+        if c.kind == "take" and not any(
+            self.clause(r).index == c.index and r.prep_word in DIRECTIONAL for r in ms[i + 1 :]
+        ):
+            moved = any(
+                self.clause(r).index > c.index
+                and self.is_place(r)
+                and r.prep in DEST_ROLES
+                and "it" in self.tokens[self.clause(r).start : r.start]
+                for r in ms[i + 1 :]
+            )
+            if not moved:
+                return None
+        for o in ms[i + 1 :]:
+            if (
+                self.clause(o).index <= c.index
+                or o.prep is not None
+                or not self.is_object(o)
+                or o.type == m.type
+            ):
+                continue
+            after = self.tokens[o.end : o.end + 2]
+            if (
+                len(after) == 2
+                and after[0] in ("in", "on", "into", "onto", "inside")
+                and after[1] in ("it", "them")
+                and self._fits(o, m)
+            ):
+                self.cues.append(f"'{o.phrase} {' '.join(after)}': *it* is the {m.phrase}")
+                return o, m, "strong"
+        return None
+
+    def _boxed(self) -> tuple[Mention, Mention, str] | None:
+        """ "box the remote", "pack the watch": to box or pack a thing is to put it in a box."""
+        toks = self.tokens
+        box = self.g.best("Box")
+        for j, w in enumerate(toks):
+            verb = w in _PACK_VERBS or (
+                w == "box"
+                and (j == 0 or toks[j - 1] in ("to", "and", "then", "please", ","))
+                and j + 1 < len(toks)
+                and (toks[j + 1] in lx.DETERMINERS or toks[j + 1] == "up")
+            )
+            if not verb:
+                continue
+            if any(m.type in af.MOVABLE_RECEPTACLES and m.start != j for m in self.mentions):
+                return None  # "pack the pen in the mug" names its container
+            o = next(
+                (
+                    m
+                    for m in self.mentions
+                    if m.start > j and m.prep is None and self.is_object(m) and m.type != box
+                ),
+                None,
+            )
+            if o is None:
+                return None
+            m = next(
+                (x for x in self.mentions if x.start == j),
+                Mention(phrase=w, type=box, candidates=(box,), start=j, end=j + 1),
+            )
+            if self._fits(o, m):
+                self.cues.append(f"'{w} the {o.phrase}' → put it in a box")
+                return o, m, "strong"
         return None
 
     def _cut_in_container(self, slicing: bool) -> tuple[Mention, Mention] | None:
@@ -372,6 +544,8 @@ class _Interpreter(Reading):
     """Set when the container is said to carry the knife too ("a pot with a knife and a slice")."""
     container = ""
     """The container's type as :meth:`_fits` read it."""
+    carried = ""
+    """The carried object's type as :meth:`_fits` read it (a cup holds a butter knife)."""
 
     def _put_in_then_moved(self, i: int, slicing: bool) -> tuple[Mention, Mention, str] | None:
         """ "a spoon in a pan on the counter", "put a slice in a pan, put the pan in the fridge",
@@ -473,7 +647,7 @@ class _Interpreter(Reading):
                     or w in ADJECTIVES
                     or w in lx.SLICE_WORDS
                     or w in NUMBER_WORDS
-                    or w in ("of", "and", "few", "couple", "pair")
+                    or w in ("of", "and", "few", "couple", "pair", "up")
                     for w in gap[k + 1 :]
                 )
                 if k >= 0 and ok_before and ok_after:
@@ -484,7 +658,10 @@ class _Interpreter(Reading):
                 and self.is_object(o)
                 and all(w in lx.DETERMINERS or w in ADJECTIVES for w in gap)
             ):
-                tail = self.tokens[o.end : o.end + 3]  # "a metal pot, a potato slice in it"
+                k = o.end
+                while k < len(self.tokens) and singular(self.tokens[k]) in SLICE_NOUNS:
+                    k += 1  # "a potato *slice* in it"
+                tail = self.tokens[k : k + 3]  # "a metal pot, a potato slice in it"
                 if tail[:2] in (["in", "it"], ["on", "it"], ["inside", "it"]) or tail == [
                     "inside",
                     "of",
@@ -509,18 +686,29 @@ class _Interpreter(Reading):
 
     def _fits(self, o: Mention, m: Mention) -> bool:
         """Whether the object can ride in the container; a container word that could name
-        several types ("cup") is read as one that takes the object (a mug takes a pen)."""
+        several types ("cup") is read as one that takes the object (a mug takes a pen); when no
+        reading of the container takes the object, an object word that could name several types
+        ("knife") is read as one the container takes (a glass holds a butter knife)."""
         if o.type in af.MOVABLE_RECEPTACLES and m.type != "Plate":
             return False
-        fit = tuple(
-            c for c in m.candidates if c in af.MOVABLE_RECEPTACLES and af.accepts(c, o.type)
-        )
-        if not fit:
-            return False
-        self.container = self.g.ground(fit)
-        return True
 
-    def _stacked(self, o: Mention, m: Mention, slicing: bool, cut_in: bool = False) -> TaskAnalysis:
+        def in_scene_first(cands: tuple[str, ...]) -> list[str]:
+            return sorted(cands, key=lambda c: not self.g.has(c))
+
+        containers = in_scene_first(tuple(c for c in m.candidates if c in af.MOVABLE_RECEPTACLES))
+        objects = [o.type] + [c for c in in_scene_first(o.candidates) if c != o.type]
+        for t in objects:
+            for c in containers:
+                base = t.removesuffix("Sliced") if len(t) > 6 else t
+                if af.accepts(c, t) or af.accepts(c, base):
+                    self.container = c
+                    self.carried = base
+                    return True
+        return False
+
+    def _stack_place(self, o: Mention, m: Mention) -> Mention | None:
+        """Where the container goes: the place named after both the object and its container."""
+
         def places_after(k: int) -> list[Mention]:
             return [
                 r
@@ -528,18 +716,26 @@ class _Interpreter(Reading):
                 if r.start >= k and self.is_place(r) and r.prep in DEST_ROLES and r.type != m.type
             ]
 
-        # the place named after both the object and its container is where the container goes
         after = places_after(max(m.end, o.end)) or places_after(m.end)
-        dest = after[0] if after else self.destination("Stack", o, exclude=(m,))
-        if dest is not None:
+        return after[0] if after else self.destination("Stack", o, exclude=(m,))
+
+    def _stacked(
+        self, o: Mention, m: Mention, slicing: bool, cut_in: bool = False, parent: str = ""
+    ) -> TaskAnalysis:
+        dest = None if parent else self._stack_place(o, m)
+        if parent:
+            pass
+        elif dest is not None:
             parent = dest.type
         else:
             parent, why = self.fallback_destination(m.type)
             self.cues.append(why)
-        sliced = o.type in af.SLICEABLE and (slicing or o.sliced)
+        o_type = self.carried or o.type
+        parent = self.taking_place(parent, self.container or m.type)
+        sliced = o_type in af.SLICEABLE and (slicing or o.sliced)
         return self._analysis(
             task_type="Stack",
-            object_target=o.type,
+            object_target=o_type,
             object_sliced=sliced,
             parent_target=parent,
             mrecep_target=self.container or m.type,

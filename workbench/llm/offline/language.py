@@ -196,6 +196,10 @@ class Grounder:
                 return self._lower[c.lower()]
         return candidates[0]
 
+    def has(self, t: str) -> bool:
+        """Whether the scene's vocabulary has the type ``t``."""
+        return t in self.types or t.lower() in self._lower
+
     def best(self, *preferred: str) -> str:
         """The first of ``preferred`` the scene has (or the first, as the best guess)."""
         return self.ground(tuple(preferred))
@@ -239,6 +243,19 @@ def _known_words() -> frozenset[str]:
     return frozenset(known)
 
 
+_FUNCTION_TYPOS = {
+    "whit": "with",
+    "wiht": "with",
+    "wtih": "with",
+    "iwth": "with",
+    "wih": "with",
+    "teh": "the",
+    "inot": "into",
+    "itno": "into",
+}
+"""Misspelt short words that edit distance alone would not repair (letters swapped apart)."""
+
+
 def repair(tokens: list[str], grounder: Grounder) -> tuple[list[str], dict[int, str]]:
     """Fix typos of object words and a few key words by edit distance; returns tokens and
     ``{index: original}`` for every repaired word."""
@@ -264,6 +281,10 @@ def repair(tokens: list[str], grounder: Grounder) -> tuple[list[str], dict[int, 
     out = list(tokens)
     fixed: dict[int, str] = {}
     for i, w in enumerate(tokens):
+        if w in _FUNCTION_TYPOS and w not in grounder.words:
+            out[i] = _FUNCTION_TYPOS[w]
+            fixed[i] = w
+            continue
         if w == "," or len(w) < 4 or not w.isalpha() or w in known or singular(w) in known:
             continue
         limit = 2 if len(w) >= 8 else 1
@@ -393,13 +414,22 @@ _TABLE_KINDS = (
 )
 
 
+_SPOON_KINDS = ((af.words("large big huge giant long serving soup"), ("Ladle", "Spoon")),)
+"""A large spoon is a ladle."""
+
+
 def _by_modifiers(cands: tuple[str, ...], modifiers: list[str], phrase: str) -> tuple[str, ...]:
-    """Re-rank a generic "table" by the words before it ("small table" is a side table)."""
-    if phrase.split()[-1] not in ("table", "tables") or len(phrase.split()) > 1:
+    """Re-rank a generic "table" by the words before it ("small table" is a side table), and a
+    "spoon" ("a large spoon" is a ladle)."""
+    head = phrase.split()[-1]
+    if len(phrase.split()) > 1 or head not in ("table", "tables", "spoon", "spoons"):
         return cands
-    for words, order in _TABLE_KINDS:
+    spoon = head.startswith("spoon")
+    for words, order in _SPOON_KINDS if spoon else _TABLE_KINDS:
         if words & set(modifiers):
-            return tuple(t for t in order if t in cands) + tuple(t for t in cands if t not in order)
+            # a spoon's kinds are other types (a ladle), a table's are among its candidates
+            first = order if spoon else tuple(t for t in order if t in cands)
+            return first + tuple(t for t in cands if t not in order)
     return cands
 
 

@@ -51,6 +51,17 @@ _WHERE_IT_IS = lx.words(
 in the fridge")."""
 
 
+_SURFACE_FOR = {
+    "SinkBasin": ("CounterTop",),
+    "BathtubBasin": ("CounterTop",),
+    "Shelf": ("CounterTop",),
+    "StoveBurner": ("CounterTop",),
+    "Cabinet": ("Dresser", "CounterTop"),
+    "Drawer": ("Dresser", "CounterTop"),
+}
+"""Surfaces that a place's name also covers (the counter around a sink, the top of a cabinet)."""
+
+
 @dataclass
 class Clause:
     """A stretch of the instruction with one verb."""
@@ -150,7 +161,14 @@ class Reading:
         return [m for m in self.mentions if set(m.candidates) & set(af.LAMPS)]
 
     def slicing(self) -> bool:
-        return any(m.sliced for m in self.mentions) or bool(self.has_word(lx.SLICE_WORDS))
+        """A slice is wanted: slice words, or a knife that goes along with something a knife
+        cuts ("put the tomato and a knife on the table": the knife is there to cut it)."""
+        if any(m.sliced for m in self.mentions) or self.has_word(lx.SLICE_WORDS):
+            return True
+        carried = [m for m in self.mentions if m.prep in (None, "with")]
+        return any(m.type in af.KNIVES for m in carried) and any(
+            m.type in af.SLICEABLE for m in carried
+        )
 
     def is_object(self, m: Mention) -> bool:
         return m.is_pickupable and not (set(m.candidates) & set(af.LAMPS))
@@ -301,6 +319,18 @@ class Reading:
                 f"'{target.phrase} {' '.join(between)} {first.phrase}' names where it is now"
             )
         return ok
+
+    def taking_place(self, place: str, obj: str) -> str:
+        """``place``, or when it cannot take ``obj`` the surface the words most likely meant: a
+        bottle "on the sink" stands on the counter around it, a pan "on the shelf" or "on the
+        stove" that cannot hold it is on the counter, a card "on the cabinet" on the dresser."""
+        if place not in af.ACCEPTS or af.accepts(place, obj):
+            return place
+        for alt in _SURFACE_FOR.get(place, ()):
+            if self.g.has(alt) and af.accepts(alt, obj):
+                self.cues.append(f"the {place} cannot take the {obj} → the {alt}")
+                return alt
+        return place
 
     def fallback_destination(self, target_type: str) -> tuple[str, str]:
         """A place when none is named, with the reason: under the sink is the cabinet, thrown
