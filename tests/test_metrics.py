@@ -185,3 +185,42 @@ def test_relaxed_table_kind_only_when_the_instruction_names_none(instruction, sa
     assert relaxed_match(dining, side, instruction) is same
     desk = [("Pickup", "Watch", None), ("Put", "Watch", "Desk")]
     assert not relaxed_match(dining, desk, "Put a watch on a table.")
+
+
+@pytest.mark.parametrize(
+    "instruction, same",
+    [
+        ("Put a cup with a pen in it on the desk.", True),
+        ("Put two cups with pens in them on the desk.", True),
+        ("Put a mug with a pen in it on the desk.", False),
+        ("Put the cup and the mug's pen on the desk.", False),
+        ("Put a glass with a pen in it on the desk.", False),
+        (None, False),
+    ],
+)
+def test_relaxed_cup_names_a_cup_or_a_mug(instruction, same) -> None:
+    def plan(container: str) -> list:
+        return [
+            ("Pickup", "Pen", None),
+            ("Put", "Pen", container),
+            ("Pickup", container, None),
+            ("Put", container, "Desk"),
+        ]
+
+    assert relaxed_match(plan("Cup"), plan("Mug"), instruction) is same
+
+
+def test_relaxed_pan_and_spoon_name_two_kinds_each() -> None:
+    pan = [("Pickup", "Pan", None), ("Put", "Pan", "DiningTable")]
+    pot = [("Pickup", "Pot", None), ("Put", "Pot", "DiningTable")]
+    assert relaxed_match(pan, pot, "Move the pan to the dining table.")
+    assert not relaxed_match(pan, pot, "Move the pot to the dining table.")
+    assert not relaxed_match(pan, pot, "Move the pan next to the pot to the dining table.")
+    spoon = [("Pickup", "Spoon", None), ("Put", "Spoon", "SinkBasin")]
+    ladle = [("Pickup", "Ladle", None), ("Put", "Ladle", "SinkBasin")]
+    assert relaxed_match(spoon, ladle, "Put a spoon in the sink.")
+    assert not relaxed_match(spoon, ladle, "Put a ladle in the sink.")
+    # only the named pair: a cup is never a pan
+    assert not relaxed_match(
+        pan, [("Pickup", "Cup", None), ("Put", "Cup", "DiningTable")], "cup pan"
+    )

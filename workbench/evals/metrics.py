@@ -38,11 +38,16 @@ rules, applied in this order:
    television, round, small, little, low, glass, center, centre, corner, square, wooden
    (words that pick one kind of table). ``Desk``, ``Dresser`` and counters stay themselves.
 
-Rules 7 and 8 need positive evidence that the instruction is silent, so they apply only when
+9. *Words that name two kinds* (needs the instruction): "cup" names a ``Cup`` or a ``Mug`` (a
+   coffee cup), "pan" a ``Pan`` or a ``Pot`` (a saucepan), "spoon" a ``Spoon`` or a ``Ladle``
+   (a large spoon). Each pair counts as one type, as object or receptacle, when the instruction
+   uses the word (singular or plural) and not the other kind's own name (mug, pot, ladle).
+
+Rules 7-9 need positive evidence that the instruction is silent, so they apply only when
 the instruction is given (:func:`relax` with ``instruction=None`` skips them; rule 5 then
 merges knives). Rules 1-4 drop or reorder steps without changing where the task's objects end
-or in which state; rule 6 ignores only where the tool is left; rules 5, 7 and 8 merge only kinds
-the instruction does not tell apart.
+or in which state; rule 6 ignores only where the tool is left; rules 5, 7, 8 and 9 merge only
+kinds the instruction does not tell apart.
 
 **Error categories** (after Embodied Agent Interface's planning errors), for a wrong plan:
 ``unparseable`` (no plan could be read), ``hallucinated_object`` (a type outside the vocabulary),
@@ -73,6 +78,12 @@ _TABLE_KIND = re.compile(
     r"small|little|low|glass|center|centre|corner|square|wooden)\b",
     re.I,
 )
+_TWO_KINDS = (
+    (re.compile(r"\bcups?\b", re.I), re.compile(r"\bmugs?\b", re.I), ("Cup", "Mug")),
+    (re.compile(r"\bpans?\b", re.I), re.compile(r"\bpots?\b", re.I), ("Pan", "Pot")),
+    (re.compile(r"\bspoons?\b", re.I), re.compile(r"\bladles?\b", re.I), ("Spoon", "Ladle")),
+)
+"""Rule 9: (the word, the other kind's own name, the two types; the first is the merged name)."""
 ERROR_CATEGORIES = (
     "unparseable",
     "hallucinated_object",
@@ -191,16 +202,23 @@ def _container_first(steps: list[Triple]) -> list[Triple]:
 
 
 def _merge_kinds(steps: list[Triple], instruction: str) -> list[Triple]:
-    """Rules 7 and 8: one ``Lamp`` and one ``Table`` when the instruction names no kind."""
+    """Rules 7-9: one ``Lamp``, one ``Table`` and one type per two-kind word ("cup") when the
+    instruction names no kind."""
     lamps = not _LAMP_KIND.search(instruction)
     tables = bool(_TABLE_WORD.search(instruction)) and not _TABLE_KIND.search(instruction)
+    same = {
+        t: kinds[0]
+        for word, other, kinds in _TWO_KINDS
+        if word.search(instruction) and not other.search(instruction)
+        for t in kinds
+    }
     out: list[Triple] = []
     for a, o, r in steps:
         if lamps and o in LAMPS:
             o = "Lamp"
         if tables and r in TABLES:
             r = "Table"
-        out.append((a, o, r))
+        out.append((a, same.get(o, o), same.get(r, r) if r else r))
     return out
 
 
@@ -211,7 +229,7 @@ def exact_match(pred: Sequence[Triple], expert: Sequence[Triple]) -> bool:
 def relaxed_match(
     pred: Sequence[Triple], expert: Sequence[Triple], instruction: str | None = None
 ) -> bool:
-    """Equal after :func:`relax` (give the instruction so rules 5, 7 and 8 can use it)."""
+    """Equal after :func:`relax` (give the instruction so rules 5 and 7-9 can use it)."""
     return relax(pred, instruction) == relax(expert, instruction)
 
 
