@@ -80,9 +80,20 @@ def test_hallucinated_object_is_a_warning_not_a_crash() -> None:
     assert any("without a receptacle" in w for w in parsed.warnings)
 
 
-@pytest.mark.parametrize("text", ["", "I cannot help with that.", "Sure! Let me think..."])
-def test_no_plan_is_a_clear_error(text: str) -> None:
-    with pytest.raises(PlanParseError, match="no subgoal"):
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("", "no subgoal .* was empty"),
+        ("Sure! Let me think...", "no subgoal .* began: 'Sure! Let me think...'"),
+        ("I cannot help with that.", "the planner made no plan: I cannot help with that.$"),
+        (
+            "I can't plan this:\nthere is no purple block.",
+            "made no plan: I can't plan this: there is no purple block.$",
+        ),
+    ],
+)
+def test_no_plan_is_a_clear_error(text: str, message: str) -> None:
+    with pytest.raises(PlanParseError, match=message):
         parse_plan(text, HOUSEHOLD_ACTIONS, G)
 
 

@@ -86,6 +86,28 @@ def test_no_corresponding_box_is_noted_not_invented() -> None:
     assert any("YellowBox" in n for n in reading.notes)
 
 
+@pytest.mark.parametrize(
+    "text, reason",
+    [
+        (
+            "Put the purple block in the red box.",
+            "no purple block on this table; the blocks are red",
+        ),
+        ("Put the orange cups on the plate.", "no orange cup on this table"),
+        ("Put the yellow block in the yellow box.", "no yellow box on this table; the boxes are"),
+        ("Stack the boxes on the plate.", "the plate stay where they are"),
+        ("Make me a sandwich.", "names nothing on this table"),
+    ],
+)
+def test_nothing_to_do_says_why(text: str, reason: str) -> None:
+    assert plan(text) == []
+    inputs = {**INPUTS, "instruction": text}
+    std = answer("std", inputs, [])
+    assert reason in std
+    tp = answer("tp_nostd", inputs, [])
+    assert tp.startswith("I cannot make a plan.") and reason in tp
+
+
 def test_goal_conditions_follow_the_last_place_and_the_asked_states() -> None:
     conds = goal_conditions(
         read_instruction(

@@ -228,6 +228,13 @@ def parse_plan(
             break
     if not subgoals:
         first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
+        if _DECLINED.match(first):
+            # The planner says why it will not plan: that reason is the message.
+            reason = " ".join(text.split())
+            raise PlanParseError(
+                "the planner made no plan: "
+                + (reason if len(reason) <= 240 else reason[:237] + "...")
+            )
         raise PlanParseError(
             "no subgoal could be read from the planner's reply"
             + (f" (it began: {first[:80]!r})" if first else " (it was empty)")
@@ -235,6 +242,8 @@ def parse_plan(
     return ParsedPlan(subgoals, warnings)
 
 
+_DECLINED = re.compile(r"^\W*(i\s+)?(cannot|can't|can not|am unable|won't|will not)\b", re.I)
+"""A reply that declines to plan ("I cannot make a plan. There is no purple block ...")."""
 _Q = re.compile(r"^\s*(?:[-*]\s*)?(?:Q(?:uestion)?\s*\d*|\d+\s*[.)]\s*Q)\s*[:.)]\s*(.*)$", re.I)
 _A = re.compile(r"^\s*(?:[-*]\s*)?A(?:nswer)?\s*\d*\s*[:.)]\s*(.*)$", re.I)
 

@@ -29,6 +29,7 @@ from workbench.llm.offline.tabletop_language import (
     read_instruction,
 )
 from workbench.llm.offline.tabletop_vision import feedback_text, look
+from workbench.llm.offline.tabletop_words import OTHER_COLOURS
 from workbench.llm.offline.vision import validity_text
 
 TABLETOP_TYPES: frozenset[str] = frozenset(
@@ -107,15 +108,53 @@ def _final_places(ops: list[Op]) -> list[str]:
     return [f"{o} {'in' if _prep(t) == 'into' else 'on'} {t}" for o, t in where.items()]
 
 
-def write_std(reading: Reading) -> str:
-    """Numbered self-questions and answers about the instruction."""
+_KIND_NAMES = {"block": "Block", "cube": "Block", "cup": "Cup", "mug": "Cup", "box": "Box"}
+_FIXED = ("Box", "Drawer", "Plate")
+
+
+def _plural(kind: str) -> str:
+    return kind.lower() + ("es" if kind.endswith("x") else "s")
+
+
+def why_nothing(instruction: str, types: list[str]) -> str:
+    """Why an instruction gives the robot nothing to do, in one sentence, from its words and the
+    scene's vocabulary: a colour the table does not have, things that cannot be moved, or
+    nothing of the table named at all."""
+    text = instruction.lower()
+    for colour, word in re.findall(r"\b([a-z]+)\s+(block|cube|cup|mug|box)(?:e?s)?\b", text):
+        kind = _KIND_NAMES[word]
+        have = [c.lower() for c in COLOUR_ORDER if f"{c}{kind}" in types]
+        known = colour.capitalize() in COLOUR_ORDER
+        if (
+            (known or colour in OTHER_COLOURS)
+            and f"{colour.capitalize()}{kind}" not in types
+            and have
+        ):
+            listed = ", ".join(have[:-1]) + f" and {have[-1]}" if len(have) > 1 else have[0]
+            return f"There is no {colour} {word} on this table; the {_plural(kind)} are {listed}."
+    named = {k for w, k in _KIND_NAMES.items() if re.search(rf"\b{w}(?:e?s)?\b", text)}
+    named |= {k for k in ("Drawer", "Plate") if re.search(rf"\b{k.lower()}s?\b", text)}
+    if named and named <= set(_FIXED):
+        return (
+            "The boxes, the drawer and the plate stay where they are; only the blocks, the cups "
+            "and the ball can be moved."
+        )
+    return (
+        "It names nothing on this table that the robot can act on (the table has blocks, cups, "
+        "boxes with lids, a drawer, a plate and a ball)."
+    )
+
+
+def write_std(reading: Reading, why: str = "") -> str:
+    """Numbered self-questions and answers about the instruction (``why``: the reason there is
+    nothing to do, when there is nothing)."""
     ops = reading.ops
     pairs: list[tuple[str, str]] = []
     if not ops:
         pairs.append(
             (
                 "What does the instruction ask the robot to do?",
-                "It names nothing on this table that the robot can act on.",
+                why or "It names nothing on this table that the robot can act on.",
             )
         )
         pairs.extend(("Is anything left unclear?", n) for n in reading.notes)
@@ -256,7 +295,8 @@ def read_sequence(text: str, types: list[str]) -> list[Op] | None:
 
 
 def answer_std(inputs: dict[str, Any]) -> str:
-    return write_std(read_instruction(str(inputs.get("instruction", "")), _types(inputs)))
+    instruction, types = str(inputs.get("instruction", "")), _types(inputs)
+    return write_std(read_instruction(instruction, types), why_nothing(instruction, types))
 
 
 def answer_cot(inputs: dict[str, Any]) -> str:
@@ -270,7 +310,8 @@ def answer_tp(inputs: dict[str, Any], use_qa: bool) -> str:
         ops = read_instruction(str(inputs.get("instruction", "")), types).ops
     steps = plan_ops(ops)
     if not steps:
-        return "I cannot make a plan: the instruction names nothing on this table I can act on."
+        why = why_nothing(str(inputs.get("instruction", "")), types)
+        return f"I cannot make a plan. {why}"
     return render_plan(steps)
 
 

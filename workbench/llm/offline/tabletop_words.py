@@ -15,6 +15,24 @@ from dataclasses import dataclass, field
 COLOUR_ORDER: tuple[str, ...] = ("Red", "Blue", "Green", "Yellow")
 """The colour order of the scene's rules (a stack in colour order has red at the bottom)."""
 COLOUR_WORDS = {c.lower(): c for c in COLOUR_ORDER}
+OTHER_COLOURS = frozenset(
+    [
+        "purple",
+        "violet",
+        "orange",
+        "pink",
+        "black",
+        "white",
+        "brown",
+        "grey",
+        "gray",
+        "gold",
+        "silver",
+        "cyan",
+        "magenta",
+    ]
+)
+"""Colours no block, cup or box of the scene has: "the purple block" names nothing."""
 KIND_WORDS = {
     "block": "Block",
     "blocks": "Block",
@@ -147,8 +165,12 @@ def mentions(text: str, vocab: set[str], last_kind: str = "") -> list[Mention]:
     colours: list[str] = []
     c_start = -1
     quant = False
+    foreign = False
     for i, m in enumerate(words):
         w = m.group(0)
+        if w in OTHER_COLOURS:
+            foreign = True
+            continue
         if "+" in w or w in COLOUR_WORDS:
             if not colours:
                 c_start = m.start()
@@ -166,11 +188,16 @@ def mentions(text: str, vocab: set[str], last_kind: str = "") -> list[Mention]:
             plural = w in _PLURAL or len(colours) > 1 or (quant and not colours)
             quant = False
             types = _types_of(colours, kind, plural, vocab)
+            if foreign and not colours and kind in ("Block", "Cup", "Box"):
+                types = []  # "the orange cups": none of the cups
+            foreign = False
             start = c_start if colours else m.start()
             out.append(Mention(types, kind, plural, start, m.end(), listed=list(colours)))
             last_kind = kind
             colours = []
             continue
+        if w not in ("the", "a", "an"):
+            foreign = False
         if colours and w not in ("the", "a", "an", "one", "ones", "each", "both"):
             kind = last_kind
             if kind:
