@@ -14,6 +14,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import timed
+
 from workbench.core.types import Subgoal
 from workbench.sim import load_world
 from workbench.sim.world import KitchenWorld
@@ -30,15 +32,6 @@ EPISODE = [
     ("Pickup", "AppleSliced", None),
     ("Close", "Fridge", None),
 ]
-
-
-def timed(fn, repeat: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), out
 
 
 def main() -> None:

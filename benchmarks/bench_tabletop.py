@@ -15,6 +15,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from _timing import timed
+
 from workbench.core.types import Subgoal
 from workbench.sim import load_world
 from workbench.sim.tabletop import TabletopWorld
@@ -32,15 +34,6 @@ TASK = [
     ("Close", "RedBox", None),
 ]
 """Nine subgoals from a seed where both boxes start closed (suite task sort-01's seed)."""
-
-
-def timed(fn, repeat: int) -> tuple[float, object]:
-    times, out = [], None
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times), out
 
 
 def main() -> None:

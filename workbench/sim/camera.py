@@ -19,6 +19,7 @@ from workbench.sim import rules
 from workbench.sim._pybullet import p
 from workbench.sim.kitchen import KitchenScene
 from workbench.sim.navigation import HEAD_OFFSET
+from workbench.sim.seg_camera import SegCamera
 from workbench.sim.state import WorldState
 
 FOV_DEG = 60.0
@@ -47,20 +48,15 @@ def camera_basis(
     return eye, fwd, right, up
 
 
-class EgoCamera:
+class EgoCamera(SegCamera):
     """Renders the head camera of one scene at a fixed resolution."""
+
+    scene: KitchenScene
 
     def __init__(
         self, scene: KitchenScene, width: int, height: int, min_pixels: int | None = None
     ) -> None:
-        self.scene = scene
-        self.width = width
-        self.height = height
-        self.min_pixels = (
-            min_pixels
-            if min_pixels is not None
-            else max(4, round(12 * width * height / (320 * 240)))
-        )
+        super().__init__(scene, width, height, min_pixels, per_qvga=12)
         self.proj = scene.client.computeProjectionMatrixFOV(FOV_DEG, width / height, NEAR, FAR)
         self._cache_key: tuple | None = None
         self._cache: tuple[np.ndarray, np.ndarray] | None = None
@@ -100,10 +96,7 @@ class EgoCamera:
             )
         finally:
             c.resetBasePositionAndOrientation(self.scene.agent_body, apos, aquat)
-        rgb = np.ascontiguousarray(
-            np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
-        )
-        segm = np.asarray(seg, dtype=np.int32).reshape(self.height, self.width)
+        rgb, segm = self.frame_arrays(rgba, seg)
         self._cache_key, self._cache = key, (rgb, segm)
         return rgb, segm
 
@@ -137,31 +130,12 @@ class EgoCamera:
         return self.pixels_of(seg, instance)
 
     def instance_map(self, seg: np.ndarray) -> np.ndarray:
-        """Per pixel, the index into ``scene.instance_ids`` (``-1`` for none)."""
         lut = self.scene.body_lut
         safe = np.clip(seg, -1, len(lut) - 2)
         return lut[safe]
 
-    def pixels_of(self, seg: np.ndarray, instance: str) -> int:
-        idx = self.scene.instance_ids.index(instance)
-        return int(np.count_nonzero(self.instance_map(seg) == idx))
-
     def detections(self, seg: np.ndarray, state: WorldState) -> list[Detection]:
-        inst = self.instance_map(seg)
-        counts = np.bincount(inst[inst >= 0].ravel(), minlength=len(self.scene.instance_ids))
-        out = []
-        for k in np.nonzero(counts >= self.min_pixels)[0]:
-            iid = self.scene.instance_ids[int(k)]
-            ys, xs = np.nonzero(inst == k)
-            bbox = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
-            typ, attrs = self.attributes(iid, state)
-            out.append(
-                Detection(
-                    type=typ, instance=iid, bbox=bbox, pixels=int(counts[k]), attributes=attrs
-                )
-            )
-        out.sort(key=lambda d: (-d.pixels, d.instance))
-        return out
+        return self.detect(seg, lambda iid, _mask: self.attributes(iid, state))
 
     def attributes(self, iid: str, state: WorldState) -> tuple[str, dict[str, bool]]:
         if iid in self.scene.furniture:

@@ -240,6 +240,62 @@ class Controller(SceneQueries):
                 return mover, self._fail(sg, abort, f"{sg.action} on {inst} did not happen", inst)
         return mover, None
 
+    def _arrive_in_view(
+        self,
+        sg: Subgoal,
+        inst: str,
+        point: np.ndarray,
+        fid: str | None,
+        reg: str | None,
+        on_motion,
+        hooks,
+    ) -> tuple[Mover, Outcome | None]:
+        """Walk to face ``point`` of ``inst`` (in region ``reg`` of furniture ``fid``) from
+        where it can be seen."""
+        view = self.view_range(point, fid, reg)
+        return self._arrive(sg, inst, point, self.front_of(fid), None, on_motion, hooks, view)
+
+    def _arrive_at_object(
+        self, sg: Subgoal, inst: str, on_motion, hooks
+    ) -> tuple[Mover, Outcome | None]:
+        """Tell the hooks a Pickup or Slice chose ``inst``, then walk to face it."""
+        if hooks is not None:
+            hooks.after_select(self, sg, inst)
+        fid, reg = self.root_region(inst)
+        return self._arrive_in_view(sg, inst, self.object_point(inst), fid, reg, on_motion, hooks)
+
+    def _arrive_at_furniture(
+        self, sg: Subgoal, on_motion, hooks, *, clear_of_door: bool
+    ) -> tuple[str, Mover, Outcome | None]:
+        """Walk to face the nearest instance of the subgoal's furniture type (Open, Close,
+        Toggle) and check it is at hand; ``clear_of_door``: stand outside its door's sweep."""
+        inst = self.nearest(
+            self.furniture_of(sg.object), lambda f: self.scene.furniture[f].interact_point
+        )
+        assert inst is not None
+        fur = self.scene.furniture[inst]
+        forbid = inst if clear_of_door else None
+        mover, fail = self._arrive(
+            sg, inst, fur.interact_point, self.front_of(inst), forbid, on_motion, hooks
+        )
+        if fail is None:
+            fail = self._check_at_hand(sg, inst, fur.interact_point)
+        return inst, mover, fail
+
+    def _check_at_hand(self, sg: Subgoal, inst: str, point: np.ndarray) -> Outcome | None:
+        """The failure when ``inst`` (at ``point``) is out of reach or not visible, else None."""
+        if self.horizontal_distance(point) > self.scene.spec.agent.reach:
+            return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
+        if not self.visible(inst):
+            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not visible from here", inst)
+        return None
+
+    def _check_object_at_hand(self, sg: Subgoal, inst: str) -> Outcome | None:
+        """Like :meth:`_check_at_hand` for an object, which must still be in play."""
+        if not self.state.objects[inst].active:
+            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not there", inst)
+        return self._check_at_hand(sg, inst, self.object_point(inst))
+
     def _pickup(self, sg: Subgoal, on_motion, hooks) -> Outcome:
         typ = sg.object
         if not rules.is_pickupable(typ):
@@ -247,31 +303,15 @@ class Controller(SceneQueries):
         inst = self.select_object(typ)
         if inst is None:
             return self._fail(sg, R.NOT_VISIBLE, f"no {typ} is left to pick up")
-        if hooks is not None:
-            hooks.after_select(self, sg, inst)
-        point = self.object_point(inst)
-        fid, reg = self.root_region(inst)
-        mover, fail = self._arrive(
-            sg,
-            inst,
-            point,
-            self.front_of(fid),
-            None,
-            on_motion,
-            hooks,
-            self.view_range(point, fid, reg),
-        )
+        mover, fail = self._arrive_at_object(sg, inst, on_motion, hooks)
         if fail:
             return fail
         st = self.state
         if st.held is not None:
             return self._fail(sg, R.HANDS_FULL, f"already holding {st.held}", inst)
-        if not st.objects[inst].active:
-            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not there", inst)
-        if self.horizontal_distance(self.object_point(inst)) > self.scene.spec.agent.reach:
-            return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
-        if not self.visible(inst):
-            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not visible from here", inst)
+        fail = self._check_object_at_hand(sg, inst)
+        if fail:
+            return fail
         o = st.objects[inst]
         rels = mover.riders(inst)
         o.parent, o.region, o.held = None, None, True
@@ -304,16 +344,7 @@ class Controller(SceneQueries):
         is_obj = inst in self.scene.objects
         point, reg = self.receptacle_point(inst, held)
         fid, reg = self.root_region(inst) if is_obj else (inst, reg)
-        mover, fail = self._arrive(
-            sg,
-            inst,
-            point,
-            self.front_of(fid),
-            None,
-            on_motion,
-            hooks,
-            self.view_range(point, fid, reg),
-        )
+        mover, fail = self._arrive_in_view(sg, inst, point, fid, reg, on_motion, hooks)
         if fail:
             return fail
         held = st.held
@@ -360,20 +391,9 @@ class Controller(SceneQueries):
         typ, opening = sg.object, sg.action == "Open"
         if not rules.is_openable(typ) or not self.furniture_of(typ):
             return self._fail(sg, R.NOT_OPENABLE, f"a {typ} cannot be opened or closed")
-        inst = self.nearest(
-            self.furniture_of(typ), lambda f: self.scene.furniture[f].interact_point
-        )
-        assert inst is not None
-        fur = self.scene.furniture[inst]
-        mover, fail = self._arrive(
-            sg, inst, fur.interact_point, self.front_of(inst), inst, on_motion, hooks
-        )
+        inst, mover, fail = self._arrive_at_furniture(sg, on_motion, hooks, clear_of_door=True)
         if fail:
             return fail
-        if self.horizontal_distance(fur.interact_point) > self.scene.spec.agent.reach:
-            return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
-        if not self.visible(inst):
-            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not visible from here", inst)
         fs = self.state.furniture[inst]
         if opening and fs.open:
             return self._fail(sg, R.ALREADY_OPEN, f"{inst} is already open", inst)
@@ -406,20 +426,9 @@ class Controller(SceneQueries):
         typ, turning_on = sg.object, sg.action == "ToggleOn"
         if not rules.is_toggleable(typ) or not self.furniture_of(typ):
             return self._fail(sg, R.NOT_TOGGLEABLE, f"a {typ} cannot be switched on or off")
-        inst = self.nearest(
-            self.furniture_of(typ), lambda f: self.scene.furniture[f].interact_point
-        )
-        assert inst is not None
-        fur = self.scene.furniture[inst]
-        mover, fail = self._arrive(
-            sg, inst, fur.interact_point, self.front_of(inst), None, on_motion, hooks
-        )
+        inst, mover, fail = self._arrive_at_furniture(sg, on_motion, hooks, clear_of_door=False)
         if fail:
             return fail
-        if self.horizontal_distance(fur.interact_point) > self.scene.spec.agent.reach:
-            return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
-        if not self.visible(inst):
-            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not visible from here", inst)
         st = self.state
         fs = st.furniture[inst]
         if turning_on and fs.on:
@@ -463,31 +472,15 @@ class Controller(SceneQueries):
             if any(o.sliced for o in self.state.objects.values() if o.type == typ):
                 return self._fail(sg, R.ALREADY_SLICED, f"every {typ} is already sliced")
             return self._fail(sg, R.NOT_VISIBLE, f"no {typ} is left to slice")
-        if hooks is not None:
-            hooks.after_select(self, sg, inst)
-        point = self.object_point(inst)
-        fid, reg = self.root_region(inst)
-        mover, fail = self._arrive(
-            sg,
-            inst,
-            point,
-            self.front_of(fid),
-            None,
-            on_motion,
-            hooks,
-            self.view_range(point, fid, reg),
-        )
+        mover, fail = self._arrive_at_object(sg, inst, on_motion, hooks)
         if fail:
             return fail
         st = self.state
         if st.held is None or st.objects[st.held].type not in rules.KNIVES:
             return self._fail(sg, R.NO_KNIFE, "slicing needs a Knife or ButterKnife in hand", inst)
-        if not st.objects[inst].active:
-            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not there", inst)
-        if self.horizontal_distance(self.object_point(inst)) > self.scene.spec.agent.reach:
-            return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
-        if not self.visible(inst):
-            return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not visible from here", inst)
+        fail = self._check_object_at_hand(sg, inst)
+        if fail:
+            return fail
         if st.objects[inst].sliced:
             return self._fail(sg, R.ALREADY_SLICED, f"{inst} is already sliced", inst)
         self.slice_in_place(mover, inst)

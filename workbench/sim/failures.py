@@ -21,13 +21,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from workbench.core.registry import Registry
-from workbench.core.types import FailureReason, InjectedFailure, Outcome, Subgoal
-from workbench.core.world import MotionCallback
+from workbench.core.types import FailureReason, Subgoal
 from workbench.sim import placement, rules
 from workbench.sim.controller import Controller, Hooks
 from workbench.sim.kitchen import quat_yaw, rot2
 
 if TYPE_CHECKING:
+    from workbench.sim.bullet_world import BulletWorld
     from workbench.sim.world import KitchenWorld
 
 
@@ -48,18 +48,9 @@ class FailureKind:
     def hooks(self, world: KitchenWorld, rng: np.random.Generator) -> Hooks:
         raise NotImplementedError
 
-    def run(
-        self, world: KitchenWorld, subgoal: Subgoal, on_motion: MotionCallback | None, step: int
-    ) -> tuple[Outcome, InjectedFailure | None]:
-        """Execute the subgoal with this failure injected; ``None`` if it did not fire after all."""
-        hooks = self.hooks(world, rng_for(world, self.name, step))
-        outcome = world.controller.execute(subgoal, on_motion, hooks)
-        if hooks.detail is None:
-            return outcome, None
-        return outcome, InjectedFailure(kind=self.name, step=step, detail=hooks.detail)
 
-
-def rng_for(world: KitchenWorld, kind: str, step: int) -> np.random.Generator:
+def rng_for(world: BulletWorld, kind: str, step: int) -> np.random.Generator:
+    """The random stream of failure ``kind`` at execution ``step`` of a world (either scene)."""
     return np.random.default_rng([world.seed, step, zlib.crc32(kind.encode())])
 
 

@@ -25,23 +25,14 @@ import trimesh
 
 from workbench.core.errors import SceneFileError
 from workbench.sim import assets, furniture, rules
-from workbench.sim._pybullet import BulletClient, native_stdout_silenced, p
+from workbench.sim._pybullet import p
 from workbench.sim.assets import RGBA, ObjectAsset
+from workbench.sim.bullet_scene import instance_lut, new_client, quat_yaw, urdf_links, yaw_of
 from workbench.sim.furniture import FurnitureModel
 from workbench.sim.scene_schema import FurnitureSpec, ObjectSpec, SceneSpec
 
-DT = 1.0 / 240.0
 PARK_Z = -6.0
 DIRTY_RGB = (0.42, 0.3, 0.16)
-
-
-def quat_yaw(yaw: float) -> tuple[float, float, float, float]:
-    return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
-
-
-def yaw_of(quat) -> float:
-    x, y, z, w = quat
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def rot2(yaw: float) -> np.ndarray:
@@ -123,12 +114,8 @@ class KitchenScene:
 
     def __init__(self, spec: SceneSpec) -> None:
         self.spec = spec
-        with native_stdout_silenced():
-            self.client = BulletClient(connection_mode=p.DIRECT)
+        self.client = new_client()
         c = self.client
-        c.setGravity(0, 0, -9.81)
-        c.setTimeStep(DT)
-        c.setPhysicsEngineParameter(numSolverIterations=20, deterministicOverlappingPairs=1)
         self.furniture: dict[str, Furniture] = {}
         self.objects: dict[str, ObjectInfo] = {}
         self.body_instance: dict[int, str] = {}
@@ -159,12 +146,7 @@ class KitchenScene:
             ),
             basePosition=[0, 0, 0],
         )
-        lut = np.full(self.agent_body + 2, -1, dtype=np.int64)
-        self.instance_ids: list[str] = sorted(set(self.body_instance.values()))
-        index = {iid: k for k, iid in enumerate(self.instance_ids)}
-        for body, iid in self.body_instance.items():
-            lut[body] = index[iid]
-        self.body_lut = lut
+        self.instance_ids, self.body_lut = instance_lut(self.body_instance, self.agent_body + 2)
         self.pristine = c.saveState()
 
     # ------------------------------------------------------------------ build
@@ -198,13 +180,7 @@ class KitchenScene:
         path.write_text(furniture.urdf_text(model, f.id or "furniture"), encoding="utf-8")
         yaw = math.radians(f.facing_deg)
         body = c.loadURDF(str(path), list(f.position), quat_yaw(yaw), useFixedBase=True)
-        links = {"base": -1}
-        joint = None
-        for j in range(c.getNumJoints(body)):
-            info = c.getJointInfo(body, j)
-            links[info[12].decode()] = j
-            if model.articulation and info[1].decode() == model.articulation:
-                joint = j
+        links, joint = urdf_links(c, body, model.articulation)
         for j in range(c.getNumJoints(body)):
             c.setJointMotorControl2(body, j, p.VELOCITY_CONTROL, targetVelocity=0, force=0)
         fur = Furniture(

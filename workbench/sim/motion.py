@@ -14,13 +14,14 @@ import math
 
 import numpy as np
 
-from workbench.core.world import MotionCallback, MotionFrame
+from workbench.core.world import MotionFrame
+from workbench.sim.bullet_scene import DT
 from workbench.sim.camera import camera_basis
-from workbench.sim.kitchen import DT, KitchenScene, quat_yaw
+from workbench.sim.frames import FrameEmitter
+from workbench.sim.kitchen import KitchenScene, quat_yaw
 from workbench.sim.navigation import HEAD_OFFSET
 from workbench.sim.state import WorldState
 
-FRAME_DT = 1.0 / 30.0
 TURN_SPEED = math.pi
 """Nominal turning speed (rad/s) for the episode clock."""
 TURN_STEP = math.radians(20.0)
@@ -35,33 +36,16 @@ class Collision(Exception):
         self.what = what
 
 
-class Mover:
-    """Moves one scene forward in time for one execution and reports motion frames."""
+class Mover(FrameEmitter):
+    """Moves one household scene forward in time for one execution and reports motion frames."""
 
-    def __init__(
-        self,
-        scene: KitchenScene,
-        state: WorldState,
-        on_motion: MotionCallback | None,
-        target: str | None,
-    ) -> None:
-        self.scene = scene
-        self.state = state
-        self.on_motion = on_motion
-        self.target = target
-        self._next = -math.inf
+    scene: KitchenScene
+    state: WorldState
 
     # ------------------------------------------------------------------ frames
 
-    def emit(self, force: bool = False) -> None:
-        """Report a frame when the clock crosses the next 1/30 s boundary (or when forced)."""
-        if self.on_motion is None:
-            return
-        clock = self.state.clock
-        if not force and clock < self._next - 1e-9:
-            return
-        self._next = (math.floor(clock / FRAME_DT + 1e-9) + 1) * FRAME_DT
-        self.on_motion(motion_frame(self.scene, self.state, self.target))
+    def frame(self) -> MotionFrame:
+        return motion_frame(self.scene, self.state, self.target)
 
     def advance(self, seconds: float) -> None:
         self.state.clock += seconds

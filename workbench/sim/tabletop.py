@@ -20,9 +20,6 @@ footprint within 3 cm of an instance of that type (what Push achieves).
 
 from __future__ import annotations
 
-import contextlib
-import weakref
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -34,16 +31,16 @@ from workbench.core.types import (
     GoalReport,
     ObjectState,
     Observation,
-    Outcome,
-    Subgoal,
     Vocabulary,
 )
-from workbench.core.world import MotionCallback
 from workbench.sim import tabletop_view
+from workbench.sim.bullet_world import BulletWorld, Snapshot
+from workbench.sim.failures import FAILURES
 from workbench.sim.goals import View, evaluate_goal
-from workbench.sim.state import ArmedFailure, FurnState, ObjState
+from workbench.sim.state import FurnState, ObjState
 from workbench.sim.tabletop_camera import CAMERAS, TabletopCameras
 from workbench.sim.tabletop_control import NEAR, TabletopController, TabletopState
+from workbench.sim.tabletop_failures import TABLETOP_FAILURES, TabletopFailureKind
 from workbench.sim.tabletop_layout import gap, place_all
 from workbench.sim.tabletop_motion import Motion
 from workbench.sim.tabletop_robot import FINGER_TRAVEL
@@ -52,54 +49,27 @@ from workbench.sim.tabletop_schema import TabletopSceneSpec
 
 SETTLE_S = 0.25
 
-
-@dataclass
-class TabletopSnapshot:
-    """An exact world state; only valid for the world that made it."""
-
-    world_id: int
-    state_id: int
-    state: TabletopState
+TabletopSnapshot = Snapshot
+"""The tabletop's snapshots are the shared :class:`~workbench.sim.bullet_world.Snapshot`."""
 
 
-def _remove_state(client_ref: weakref.ref, state_id: int) -> None:
-    client = client_ref()
-    if client is None:
-        return
-    with contextlib.suppress(Exception):
-        client.removeState(state_id)
-
-
-class TabletopWorld:
+class TabletopWorld(BulletWorld):
     """A UR5e tabletop world built from a tabletop scene spec (see the module docstring)."""
 
+    spec: TabletopSceneSpec
+    scene: TabletopScene
+    controller: TabletopController
+
     def __init__(self, spec: TabletopSceneSpec, *, width: int = 320, height: int = 240) -> None:
-        if width < 16 or height < 16:
-            raise ConfigError(f"frame size {width}x{height} is too small (at least 16x16)")
-        self.scene_id = spec.id
-        self.spec = spec
+        super().__init__(spec, width, height)
         self.scene = TabletopScene(spec)
         self.cameras = TabletopCameras(self.scene, width, height)
         self.controller = TabletopController(self.scene, self.cameras)
-        self._closed = False
-        self._link_meshes: dict[tuple[str, str], list] = {}
 
     # ------------------------------------------------------------------ protocol
     @property
     def state(self) -> TabletopState:
         return self.controller.state
-
-    @property
-    def seed(self) -> int:
-        return self.state.seed
-
-    @property
-    def width(self) -> int:
-        return self.cameras.width
-
-    @property
-    def height(self) -> int:
-        return self.cameras.height
 
     def vocabulary(self) -> Vocabulary:
         sc = self.scene
@@ -159,58 +129,12 @@ class TabletopWorld:
         )
         return Observation(step=st.step, rgb=rgb.copy(), detections=dets, camera=camera)
 
-    def execute(self, subgoal: Subgoal, on_motion: MotionCallback | None = None) -> Outcome:
-        from workbench.sim.tabletop_failures import TABLETOP_FAILURES, rng_for
+    def _failure_kind(self, name: str) -> TabletopFailureKind:
+        return TABLETOP_FAILURES.get(name)
 
-        st = self.state
-        step = st.step
-        outcome: Outcome | None = None
-        for armed in list(st.armed):
-            if armed.at_step is not None and step < armed.at_step:
-                continue
-            kind = TABLETOP_FAILURES.get(armed.kind)
-            if not kind.applies(self, subgoal):
-                continue
-            hooks = kind.hooks(self, rng_for(self.seed, armed.kind, step))
-            outcome = self.controller.execute(subgoal, on_motion, hooks)
-            if hooks.detail is not None:
-                self._disarm(armed)
-                from workbench.core.types import InjectedFailure
-
-                injected = InjectedFailure(kind=armed.kind, step=step, detail=hooks.detail)
-                outcome = outcome.model_copy(update={"injected": injected})
-            break
-        if outcome is None:
-            outcome = self.controller.execute(subgoal, on_motion)
-        self.state.step = step + 1
-        return outcome
-
-    def _disarm(self, armed: ArmedFailure) -> None:
-        for k, a in enumerate(self.state.armed):
-            if a.kind == armed.kind and a.at_step == armed.at_step:
-                del self.state.armed[k]
-                return
-
-    def arm_failure(self, kind: str, at_step: int | None = None) -> None:
-        """Arm a registered failure kind that this scene implements."""
-        from workbench.sim.failures import FAILURES
-        from workbench.sim.tabletop_failures import TABLETOP_FAILURES
-
+    def _supports_failure(self, kind: str) -> bool:
         FAILURES.get(kind)
-        if kind not in TABLETOP_FAILURES:
-            raise ConfigError(f"failure kind {kind!r} does not apply to scene {self.scene_id!r}")
-        if at_step is not None and at_step < 0:
-            raise ConfigError(f"at_step must be >= 0, got {at_step}")
-        self.state.armed.append(ArmedFailure(kind, at_step))
-
-    def armed_failures(self) -> list[tuple[str, int | None]]:
-        return [(a.kind, a.at_step) for a in self.state.armed]
-
-    def failure_kinds(self) -> list[str]:
-        from workbench.sim.failures import FAILURES
-        from workbench.sim.tabletop_failures import TABLETOP_FAILURES
-
-        return [k for k in FAILURES.keys() if k in TABLETOP_FAILURES]
+        return kind in TABLETOP_FAILURES
 
     def object_states(self, touched_only: bool = False) -> list[ObjectState]:
         st, sc = self.state, self.scene
@@ -270,15 +194,7 @@ class TabletopWorld:
         )
         return (f"{c['object']} against {c['near']}", ok)
 
-    def snapshot(self) -> TabletopSnapshot:
-        state_id = self.scene.client.saveState()
-        snap = TabletopSnapshot(id(self), state_id, self.state.copy())
-        weakref.finalize(snap, _remove_state, weakref.ref(self.scene.client), state_id)
-        return snap
-
-    def restore(self, snap: Any) -> None:
-        if not isinstance(snap, TabletopSnapshot) or snap.world_id != id(self):
-            raise ConfigError("this snapshot was not made by this world")
+    def _restore(self, snap: Snapshot) -> None:
         sc = self.scene
         mo = Motion(sc, self.state, None, None)
         mo.release()
@@ -292,11 +208,6 @@ class TabletopWorld:
         mo.hold()
         for pid in sc.pieces:
             sc.hold_joint(pid, sc.joint_position(pid))
-
-    def close(self) -> None:
-        if not self._closed:
-            self._closed = True
-            self.scene.close()
 
     # ------------------------------------------------------------------ for viewers
     def meshes(self) -> list:

@@ -15,6 +15,7 @@ import numpy as np
 
 from workbench.core.types import Detection
 from workbench.sim._pybullet import p
+from workbench.sim.seg_camera import SegCamera
 from workbench.sim.tabletop_scene import TabletopScene
 
 NEAR, FAR = 0.02, 5.0
@@ -50,20 +51,15 @@ def colour_name(rgb: np.ndarray) -> str:
     return "purple"
 
 
-class TabletopCameras:
+class TabletopCameras(SegCamera):
     """Renders the overview and wrist cameras of one tabletop scene at a fixed resolution."""
+
+    scene: TabletopScene
 
     def __init__(
         self, scene: TabletopScene, width: int, height: int, min_pixels: int | None = None
     ) -> None:
-        self.scene = scene
-        self.width = width
-        self.height = height
-        self.min_pixels = (
-            min_pixels
-            if min_pixels is not None
-            else max(4, round(10 * width * height / (320 * 240)))
-        )
+        super().__init__(scene, width, height, min_pixels, per_qvga=10)
         c = scene.client
         cams = scene.spec.cameras
         ov = cams.overview
@@ -123,10 +119,7 @@ class TabletopCameras:
             lightSpecularCoeff=0.05,
             shadow=0,
         )
-        rgb = np.ascontiguousarray(
-            np.asarray(rgba, dtype=np.uint8).reshape(self.height, self.width, 4)[:, :, :3]
-        )
-        segm = np.asarray(seg, dtype=np.int32).reshape(self.height, self.width)
+        rgb, segm = self.frame_arrays(rgba, seg)
         self._cache[camera] = (key, (rgb, segm))
         return rgb, segm
 
@@ -134,10 +127,6 @@ class TabletopCameras:
         lut = self.scene.body_lut
         safe = np.where((seg >= 0) & (seg < len(lut)), seg, len(lut) - 1)
         return lut[safe]
-
-    def pixels_of(self, seg: np.ndarray, instance: str) -> int:
-        idx = self.scene.instance_ids.index(instance)
-        return int(np.count_nonzero(self.instance_map(seg) == idx))
 
     def visible(self, instance: str, camera: str = "overview") -> bool:
         _, seg = self.render(camera)
@@ -151,30 +140,16 @@ class TabletopCameras:
         held: str | None,
     ) -> list[Detection]:
         sc = self.scene
-        inst = self.instance_map(seg)
-        counts = np.bincount(inst[inst >= 0].ravel(), minlength=len(sc.instance_ids))
-        out = []
-        for k in np.nonzero(counts >= self.min_pixels)[0]:
-            iid = sc.instance_ids[int(k)]
-            mask = inst == k
-            ys, xs = np.nonzero(mask)
-            bbox = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
+
+        def describe(iid: str, mask: np.ndarray) -> tuple[str, dict[str, bool]]:
             attrs: dict[str, bool] = {colour_name(np.median(rgb[mask], axis=0)): True}
             if iid in sc.pieces and sc.pieces[iid].openable:
                 attrs["open"] = bool(is_open.get(iid, False))
             if iid in sc.objects:
                 attrs["held"] = held == iid
-            out.append(
-                Detection(
-                    type=sc.types[iid],
-                    instance=iid,
-                    bbox=bbox,
-                    pixels=int(counts[k]),
-                    attributes=attrs,
-                )
-            )
-        out.sort(key=lambda d: (-d.pixels, d.instance))
-        return out
+            return sc.types[iid], attrs
+
+        return self.detect(seg, describe)
 
 
 __all__ = ["CAMERAS", "TabletopCameras", "colour_name"]

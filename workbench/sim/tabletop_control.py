@@ -106,6 +106,17 @@ class TabletopController(TabletopQueries):
     def _ok(self, sg: Subgoal, message: str, iid: str | None) -> Outcome:
         return Outcome(subgoal=sg, success=True, message=message, instance=iid)
 
+    def _check_loose(self, sg: Subgoal, oid: str, hands_full: str) -> Outcome | None:
+        """The failure when ``oid`` is fixed to the table, the gripper is not empty (reported as
+        ``hands_full``) or ``oid`` is not in view; else None."""
+        if oid not in self.scene.objects:
+            return self._fail(sg, R.NOT_PICKUPABLE, f"the {sg.object} is fixed to the table", oid)
+        if self.state.held is not None:
+            return self._fail(sg, R.HANDS_FULL, hands_full, oid)
+        if not self.cams.visible(oid):
+            return self._fail(sg, R.NOT_VISIBLE, f"{oid} is not in view", oid)
+        return None
+
     # ------------------------------------------------------------------ execute
     def execute(
         self, sg: Subgoal, on_motion: MotionCallback | None = None, hooks: Hooks | None = None
@@ -147,13 +158,10 @@ class TabletopController(TabletopQueries):
 
     def _pickup(self, sg: Subgoal, oid: str, mo: Motion, hooks: Hooks) -> Outcome:
         sc, st = self.scene, self.state
-        if oid not in sc.objects:
-            return self._fail(sg, R.NOT_PICKUPABLE, f"the {sg.object} is fixed to the table", oid)
-        if st.held is not None:
-            what = "it already holds it" if st.held == oid else f"it holds {st.held}"
-            return self._fail(sg, R.HANDS_FULL, f"the gripper is not empty: {what}", oid)
-        if not self.cams.visible(oid):
-            return self._fail(sg, R.NOT_VISIBLE, f"{oid} is not in view", oid)
+        what = "it already holds it" if st.held == oid else f"it holds {st.held}"
+        fail = self._check_loose(sg, oid, f"the gripper is not empty: {what}")
+        if fail is not None:
+            return fail
         riders = self.children(oid)
         if sc.objects[oid].model.kind == "cup":
             riders = [r for r in riders if sc.objects[r].model.kind == "cup"]
@@ -325,6 +333,21 @@ class TabletopController(TabletopQueries):
         st.furniture[pid].open = want
         return self._ok(sg, f"{'opened' if want else 'closed'} {pid}", pid)
 
+    def _reach_handle(
+        self, mo: Motion, pid: str, start: np.ndarray, yaw: float, hooks: Hooks, sg: Subgoal
+    ) -> R | None:
+        """Hover above ``start`` (a lid's tab or the drawer's handle) and, unless the hooks fail
+        the step there (the arm then goes back to rest), go down onto it."""
+        z = self.safe_z(mo.tcp(), start, None)
+        self.hover(mo, start, z, yaw)
+        reason = hooks.on_arrival(self, sg, pid)
+        if reason is not None:
+            self.go_rest(mo)
+            return reason
+        mo.line(start + np.array([0, 0, 0.05]), yaw, speed=FAST)
+        mo.line(start, yaw, speed=SLOW)
+        return None
+
     def _couple(self, pairs, pid: str, off: bool) -> None:
         sc = self.scene
         for a, b in pairs:
@@ -357,14 +380,9 @@ class TabletopController(TabletopQueries):
             mo.finger_cmd = 0.0
         lift = np.array([0, 0, 0.006 if want else FINGERTIP_BELOW_TCP])
         start = point(t0, rho, off) + lift
-        z = self.safe_z(mo.tcp(), start, None)
-        self.hover(mo, start, z, yaw)
-        reason = hooks.on_arrival(self, sg, pid)
+        reason = self._reach_handle(mo, pid, start, yaw, hooks, sg)
         if reason is not None:
-            self.go_rest(mo)
             return reason
-        mo.line(start + np.array([0, 0, 0.05]), yaw, speed=FAST)
-        mo.line(start, yaw, speed=SLOW)
         if want:
             mo.finger_cmd = (TAB[1] + 0.006) / 2
             mo.wait(0.12)
@@ -398,14 +416,9 @@ class TabletopController(TabletopQueries):
         start = sc.to_world(pid, handle_local, "drawer") + np.array([0, 0, 0.004])
         direction = np.array([math.cos(pyaw), math.sin(pyaw), 0.0]) * (1 if want else -1)
         mo.open_gripper(0.034)
-        z = self.safe_z(mo.tcp(), start, None)
-        self.hover(mo, start, z, pyaw)
-        reason = hooks.on_arrival(self, sg, pid)
+        reason = self._reach_handle(mo, pid, start, pyaw, hooks, sg)
         if reason is not None:
-            self.go_rest(mo)
             return reason
-        mo.line(start + np.array([0, 0, 0.05]), pyaw, speed=FAST)
-        mo.line(start, pyaw, speed=SLOW)
         mo.finger_cmd = 0.009
         mo.wait(0.12)
         self._couple(pairs, pid, True)
@@ -427,12 +440,9 @@ class TabletopController(TabletopQueries):
     # ------------------------------------------------------------------ Push
     def _push(self, sg: Subgoal, oid: str, mo: Motion, hooks: Hooks) -> Outcome:
         sc, st = self.scene, self.state
-        if oid not in sc.objects:
-            return self._fail(sg, R.NOT_PICKUPABLE, f"the {sg.object} is fixed to the table", oid)
-        if st.held is not None:
-            return self._fail(sg, R.HANDS_FULL, f"the gripper holds {st.held}", oid)
-        if not self.cams.visible(oid):
-            return self._fail(sg, R.NOT_VISIBLE, f"{oid} is not in view", oid)
+        fail = self._check_loose(sg, oid, f"the gripper holds {st.held}")
+        if fail is not None:
+            return fail
         if st.objects[oid].parent != TABLE_ID:
             return self._fail(sg, R.UNREACHABLE, f"{oid} is not standing on the table", oid)
         tid = None

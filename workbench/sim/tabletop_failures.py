@@ -11,7 +11,6 @@ world.
 
 from __future__ import annotations
 
-import zlib
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -25,10 +24,6 @@ from workbench.sim.tabletop_scene import quat_yaw
 
 if TYPE_CHECKING:
     from workbench.sim.tabletop import TabletopWorld
-
-
-def rng_for(seed: int, kind: str, step: int) -> np.random.Generator:
-    return np.random.default_rng([seed, step, zlib.crc32(kind.encode())])
 
 
 class TabletopFailureKind:
@@ -212,4 +207,4 @@ for _kind in (ControllerGlitch(), GraspSlip(), LidClosed(), ObjectMoved()):
     TABLETOP_FAILURES.register(_kind.name, _kind)
 
 
-__all__ = ["TABLETOP_FAILURES", "TabletopFailureKind", "rng_for"]
+__all__ = ["TABLETOP_FAILURES", "TabletopFailureKind"]

@@ -22,10 +22,10 @@ import numpy as np
 
 from workbench.core.world import MotionCallback, MotionFrame
 from workbench.sim._pybullet import p
+from workbench.sim.frames import FrameEmitter
 from workbench.sim.tabletop_robot import FINGER_TRAVEL
 from workbench.sim.tabletop_scene import DT, ROBOT_ID, TabletopScene
 
-FRAME_DT = 1.0 / 30.0
 WAYPOINT_M = 0.01
 IK_TOLERANCE = 0.004
 MAX_JOINT_STEP = 0.35
@@ -40,8 +40,10 @@ StepHook = Callable[[float], bool | None]
 """Called after every physics step with the fraction of the move done; True stops the move."""
 
 
-class Motion:
-    """Moves one scene forward in time for one execution and reports motion frames."""
+class Motion(FrameEmitter):
+    """Moves one tabletop scene forward in time for one execution and reports motion frames."""
+
+    scene: TabletopScene
 
     def __init__(
         self,
@@ -50,11 +52,7 @@ class Motion:
         on_motion: MotionCallback | None,
         target: str | None,
     ) -> None:
-        self.scene = scene
-        self.state = state
-        self.on_motion = on_motion
-        self.target = target
-        self._next = -math.inf
+        super().__init__(scene, state, on_motion, target)
         self.arm = scene.arm
         self.q_cmd = self.arm.q()
         self.finger_cmd = self.arm.finger_q()[0]
@@ -77,15 +75,6 @@ class Motion:
         return MotionFrame(
             t=round(self.state.clock, 4), bodies=bodies, joints=joints, target=self.target
         )
-
-    def emit(self, force: bool = False) -> None:
-        if self.on_motion is None:
-            return
-        clock = self.state.clock
-        if not force and clock < self._next - 1e-9:
-            return
-        self._next = (math.floor(clock / FRAME_DT + 1e-9) + 1) * FRAME_DT
-        self.on_motion(self.frame())
 
     def step(self, n: int = 1) -> None:
         c = self.scene.client

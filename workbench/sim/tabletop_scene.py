@@ -21,6 +21,7 @@ import numpy as np
 from workbench.sim import assets, furniture
 from workbench.sim._pybullet import BulletClient, native_stdout_silenced, p
 from workbench.sim.assets import RGBA
+from workbench.sim.bullet_scene import DT, instance_lut, new_client, quat_yaw, urdf_links, yaw_of
 from workbench.sim.tabletop_assets import (
     ObjectModel,
     PieceModel,
@@ -38,19 +39,9 @@ from workbench.sim.tabletop_robot import (
 )
 from workbench.sim.tabletop_schema import COLOURS, MODEL_OF, TabletopSceneSpec, colour_of
 
-DT = 1.0 / 240.0
 ROBOT_ID = "ur5e"
 """The robot's instance id in motion frames and mesh lists."""
 TABLE_ID = "Table_1"
-
-
-def quat_yaw(yaw: float) -> tuple[float, float, float, float]:
-    return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
-
-
-def yaw_of(quat) -> float:
-    x, y, z, w = quat
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def down_quat(yaw: float) -> tuple[float, float, float, float]:
@@ -217,12 +208,8 @@ class TabletopScene:
 
     def __init__(self, spec: TabletopSceneSpec) -> None:
         self.spec = spec
-        with native_stdout_silenced():
-            self.client = BulletClient(connection_mode=p.DIRECT)
+        self.client = new_client()
         c = self.client
-        c.setGravity(0, 0, -9.81)
-        c.setTimeStep(DT)
-        c.setPhysicsEngineParameter(numSolverIterations=20, deterministicOverlappingPairs=1)
         self.table_z = spec.table.height
         self.body_instance: dict[int, str] = {}
         self.types: dict[str, str] = {TABLE_ID: "Table"}
@@ -241,12 +228,9 @@ class TabletopScene:
         self.objects: dict[str, Obj] = {}
         for k, os_ in enumerate(spec.objects):
             self._build_object(k, os_.id or "", os_.type, os_.color)
-        self.instance_ids: list[str] = sorted(set(self.body_instance.values()))
-        index = {iid: k for k, iid in enumerate(self.instance_ids)}
-        lut = np.full(max(self.body_instance) + 2, -1, dtype=np.int64)
-        for body, iid in self.body_instance.items():
-            lut[body] = index[iid]
-        self.body_lut = lut
+        self.instance_ids, self.body_lut = instance_lut(
+            self.body_instance, max(self.body_instance) + 2
+        )
         self.pristine = c.saveState()
 
     # ------------------------------------------------------------------ build
@@ -276,13 +260,7 @@ class TabletopScene:
         path = tmp / f"{pid}.urdf"
         path.write_text(furniture.urdf_text(pm.model, pid), encoding="utf-8")
         body = c.loadURDF(str(path), [0, 0, -5.0], useFixedBase=True)
-        links = {"base": -1}
-        joint = None
-        for j in range(c.getNumJoints(body)):
-            info = c.getJointInfo(body, j)
-            links[info[12].decode()] = j
-            if pm.model.articulation and info[1].decode() == pm.model.articulation:
-                joint = j
+        links, joint = urdf_links(c, body, pm.model.articulation)
         for j in range(-1, c.getNumJoints(body)):
             c.changeDynamics(body, j, lateralFriction=0.7)
         self.pieces[pid] = Piece(pid, typ, pm, body, links, joint, rgba)

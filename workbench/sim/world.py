@@ -20,9 +20,7 @@ runner thread should own it.
 
 from __future__ import annotations
 
-import contextlib
 import math
-import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -38,21 +36,20 @@ from workbench.core.types import (
     GoalReport,
     ObjectState,
     Observation,
-    Outcome,
-    Subgoal,
     Vocabulary,
 )
-from workbench.core.world import MotionCallback, World
+from workbench.core.world import World
 from workbench.sim import assets, furniture, placement, rules
+from workbench.sim.bullet_world import BulletWorld, Snapshot
 from workbench.sim.camera import EgoCamera
 from workbench.sim.controller import Controller
-from workbench.sim.failures import FAILURES
+from workbench.sim.failures import FAILURES, FailureKind
 from workbench.sim.goals import View, evaluate_goal
 from workbench.sim.kitchen import KitchenScene, quat_yaw
 from workbench.sim.motion import Mover
 from workbench.sim.navigation import NavGrid
 from workbench.sim.scene_schema import SceneSpec, load_scene_file, scene_path
-from workbench.sim.state import ArmedFailure, FurnState, ObjState, WorldState
+from workbench.sim.state import FurnState, ObjState, WorldState
 
 
 @dataclass(frozen=True)
@@ -119,55 +116,25 @@ class JointInfo:
     upper: float
 
 
-@dataclass
-class Snapshot:
-    """An exact world state; only valid for the world that made it."""
-
-    world_id: int
-    state_id: int
-    state: WorldState
-
-
-def _remove_state(client_ref: weakref.ref, state_id: int) -> None:
-    client = client_ref()
-    if client is None:
-        return
-    with contextlib.suppress(Exception):
-        client.removeState(state_id)
-
-
-class KitchenWorld:
+class KitchenWorld(BulletWorld):
     """A household world built from a scene spec (see the module docstring)."""
 
+    spec: SceneSpec
+    scene: KitchenScene
+    controller: Controller
+
     def __init__(self, spec: SceneSpec, *, width: int = 320, height: int = 240) -> None:
-        if width < 16 or height < 16:
-            raise ConfigError(f"frame size {width}x{height} is too small (at least 16x16)")
-        self.scene_id = spec.id
-        self.spec = spec
+        super().__init__(spec, width, height)
         self.scene = KitchenScene(spec)
         self.camera = EgoCamera(self.scene, width, height)
         self.grid = NavGrid(self.scene)
         self.controller = Controller(self.scene, self.camera, self.grid)
-        self._closed = False
-        self._link_meshes: dict[tuple[str, str], list] = {}
 
     # ------------------------------------------------------------------ protocol
 
     @property
     def state(self) -> WorldState:
         return self.controller.state
-
-    @property
-    def seed(self) -> int:
-        return self.state.seed
-
-    @property
-    def width(self) -> int:
-        return self.camera.width
-
-    @property
-    def height(self) -> int:
-        return self.camera.height
 
     def vocabulary(self) -> Vocabulary:
         sc = self.scene
@@ -272,47 +239,12 @@ class KitchenWorld:
             step=self.state.step, rgb=rgb.copy(), detections=self.camera.detections(seg, self.state)
         )
 
-    def execute(self, subgoal: Subgoal, on_motion: MotionCallback | None = None) -> Outcome:
-        st = self.state
-        step = st.step
-        outcome: Outcome | None = None
-        for armed in list(st.armed):
-            if armed.at_step is not None and step < armed.at_step:
-                continue
-            kind = FAILURES.get(armed.kind)
-            if not kind.applies(self, subgoal):
-                continue
-            outcome, injected = kind.run(self, subgoal, on_motion, step)
-            if injected is not None:
-                self._disarm(armed)
-                outcome = outcome.model_copy(update={"injected": injected})
-            break
-        if outcome is None:
-            outcome = self.controller.execute(subgoal, on_motion)
-        self.state.step = step + 1
-        return outcome
+    def _failure_kind(self, name: str) -> FailureKind:
+        return FAILURES.get(name)
 
-    def _disarm(self, armed: ArmedFailure) -> None:
-        for k, a in enumerate(self.state.armed):
-            if a.kind == armed.kind and a.at_step == armed.at_step:
-                del self.state.armed[k]
-                return
-
-    def arm_failure(self, kind: str, at_step: int | None = None) -> None:
-        """Arm a registered failure kind (see :mod:`workbench.sim.failures`)."""
-        entry = FAILURES.get(kind)
-        if not entry.available(self):
-            raise ConfigError(f"failure kind {kind!r} does not apply to scene {self.scene_id!r}")
-        if at_step is not None and at_step < 0:
-            raise ConfigError(f"at_step must be >= 0, got {at_step}")
-        self.state.armed.append(ArmedFailure(kind, at_step))
-
-    def armed_failures(self) -> list[tuple[str, int | None]]:
-        return [(a.kind, a.at_step) for a in self.state.armed]
-
-    def failure_kinds(self) -> list[str]:
-        """The registered failure kinds this scene supports."""
-        return [k for k, entry in FAILURES.items() if entry.available(self)]
+    def _supports_failure(self, kind: str) -> bool:
+        """See :mod:`workbench.sim.failures`."""
+        return FAILURES.get(kind).available(self)
 
     def object_states(self, touched_only: bool = False) -> list[ObjectState]:
         st, sc = self.state, self.scene
@@ -357,23 +289,10 @@ class KitchenWorld:
         xy = {fid: (float(f.origin[0]), float(f.origin[1])) for fid, f in sc.furniture.items()}
         return evaluate_goal(View(self.state, types, xy), goal)
 
-    def snapshot(self) -> Snapshot:
-        state_id = self.scene.client.saveState()
-        snap = Snapshot(id(self), state_id, self.state.copy())
-        weakref.finalize(snap, _remove_state, weakref.ref(self.scene.client), state_id)
-        return snap
-
-    def restore(self, snap: Any) -> None:
-        if not isinstance(snap, Snapshot) or snap.world_id != id(self):
-            raise ConfigError("this snapshot was not made by this world")
+    def _restore(self, snap: Snapshot) -> None:
         self.scene.client.restoreState(snap.state_id)
         self.controller.state = snap.state.copy()
         self.controller.reset_physics_config()
-
-    def close(self) -> None:
-        if not self._closed:
-            self._closed = True
-            self.scene.close()
 
     # ------------------------------------------------------------------ scenario set-up
 

@@ -58,6 +58,16 @@ def _node(name: str) -> str:
     return "".join(c if c.isalnum() or c in "_-" else "_" for c in name)
 
 
+def _closed(client: Any) -> bool:
+    """Whether the browser tab of ``client`` has gone.
+
+    viser closes a client's message buffer as soon as its connection drops, a moment before the
+    client leaves ``server.get_clients()``; anything queued on it then would never arrive.
+    """
+    connection = getattr(client, "_websock_connection", None)
+    return connection is not None and connection.get_message_buffer().done
+
+
 class _Link:
     """One ``(instance, link)`` frame and its meshes."""
 
@@ -431,6 +441,8 @@ class SceneView:
         eye = pos - 2.1 * fwd + 0.7 * left + np.array([0.0, 0.0, 2.6])
         look = pos + 1.0 * fwd + np.array([0.0, 0.0, 0.6])
         for client in self.server.get_clients().values():
+            if _closed(client):
+                continue
             with client.atomic():
                 client.camera.position = tuple(eye)
                 client.camera.look_at = tuple(look)

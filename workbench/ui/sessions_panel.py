@@ -62,53 +62,62 @@ def recent_sessions(root: Path, limit: int = RECENT_LIMIT) -> list[Path]:
     return sorted(dirs, key=lambda p: p.name, reverse=True)[:limit]
 
 
+def _subgoal_started(e: Any) -> str:
+    again = f" (attempt {e.attempt})" if e.attempt > 1 else ""
+    return f"▶ step {e.index + 1}: {code(str(e.subgoal))}{again}"
+
+
+def _subgoal_finished(e: Any) -> str:
+    if e.success:
+        return f"✅ step {e.index + 1}: {code(str(e.subgoal))} done"
+    return (
+        f"❌ step {e.index + 1}: {code(str(e.subgoal))} failed (simulator: {escape(str(e.reason))})"
+    )
+
+
+_DESCRIBE: dict[str, Callable[[Any], str]] = {
+    "session_started": lambda e: f"session {code(e.session_id)} started",
+    "instruction": lambda e: f"instruction: {escape(e.text)}",
+    "goal": lambda e: (
+        f"goal ({escape(e.source)}): {escape(', '.join(f'{a}={b}' for a, b in e.goal.items() if b))}"
+    ),
+    "llm_request": lambda e: (
+        f"LLM request · {escape(e.purpose)} · template {code(e.template)} {code(e.template_hash)}"
+    ),
+    "llm_response": lambda e: (
+        f"LLM response · {escape(e.purpose)} · {e.prompt_tokens + e.completion_tokens} tokens: {escape(shorten(e.text, 160))}"
+    ),
+    "llm_error": lambda e: f"⚠️ LLM call failed ({escape(e.purpose)}): {escape(e.error)}",
+    "qa": lambda e: (
+        f"self-QA ({escape(e.source)}): "
+        + " · ".join(f"Q: {escape(p.question)} A: {escape(p.answer)}" for p in e.pairs[:3])
+    ),
+    "plan": lambda e: (
+        f"plan v{e.plan.version} ({escape(e.plan.reason)}): "
+        + ", ".join(code(str(s)) for s in e.plan.subgoals)
+    ),
+    "subgoal_started": _subgoal_started,
+    "subgoal_finished": _subgoal_finished,
+    "failure_injected": lambda e: f"⚡ injected {code(e.failure.kind)}: {escape(e.failure.detail)}",
+    "failure_armed": lambda e: f"armed {code(e.failure_kind)}",
+    "validity": lambda e: f"validity: {'valid' if e.valid else 'invalid'} — {escape(e.reason)}",
+    "redo": lambda e: f"redo {code(str(e.subgoal))} (attempt {e.attempt})",
+    "feedback": lambda e: "feedback: " + " · ".join(escape(p.answer) for p in e.pairs[:3]),
+    "revision": lambda e: (
+        f"revision v{e.from_version} → v{e.to_version}: {escape('; '.join(e.changes))}"
+    ),
+    "notice": lambda e: f"{escape(e.level)}: {escape(e.message)}",
+    "episode_finished": lambda e: (
+        f"{'✅ succeeded' if e.success else '❌ failed'}: {escape(e.stop_reason)}"
+    ),
+}
+"""One formatter per persisted event kind."""
+
+
 def describe_event(e: Any) -> str:
     """One line of Markdown for a persisted event."""
-    k = e.kind
-    if k == "session_started":
-        return f"session {code(e.session_id)} started"
-    if k == "instruction":
-        return f"instruction: {escape(e.text)}"
-    if k == "goal":
-        return f"goal ({escape(e.source)}): {escape(', '.join(f'{a}={b}' for a, b in e.goal.items() if b))}"
-    if k == "llm_request":
-        return f"LLM request · {escape(e.purpose)} · template {code(e.template)} {code(e.template_hash)}"
-    if k == "llm_response":
-        return f"LLM response · {escape(e.purpose)} · {e.prompt_tokens + e.completion_tokens} tokens: {escape(shorten(e.text, 160))}"
-    if k == "llm_error":
-        return f"⚠️ LLM call failed ({escape(e.purpose)}): {escape(e.error)}"
-    if k == "qa":
-        return f"self-QA ({escape(e.source)}): " + " · ".join(
-            f"Q: {escape(p.question)} A: {escape(p.answer)}" for p in e.pairs[:3]
-        )
-    if k == "plan":
-        steps = ", ".join(code(str(s)) for s in e.plan.subgoals)
-        return f"plan v{e.plan.version} ({escape(e.plan.reason)}): {steps}"
-    if k == "subgoal_started":
-        return f"▶ step {e.index + 1}: {code(str(e.subgoal))}" + (
-            f" (attempt {e.attempt})" if e.attempt > 1 else ""
-        )
-    if k == "subgoal_finished":
-        if e.success:
-            return f"✅ step {e.index + 1}: {code(str(e.subgoal))} done"
-        return f"❌ step {e.index + 1}: {code(str(e.subgoal))} failed (simulator: {escape(str(e.reason))})"
-    if k == "failure_injected":
-        return f"⚡ injected {code(e.failure.kind)}: {escape(e.failure.detail)}"
-    if k == "failure_armed":
-        return f"armed {code(e.failure_kind)}"
-    if k == "validity":
-        return f"validity: {'valid' if e.valid else 'invalid'} — {escape(e.reason)}"
-    if k == "redo":
-        return f"redo {code(str(e.subgoal))} (attempt {e.attempt})"
-    if k == "feedback":
-        return "feedback: " + " · ".join(escape(p.answer) for p in e.pairs[:3])
-    if k == "revision":
-        return f"revision v{e.from_version} → v{e.to_version}: {escape('; '.join(e.changes))}"
-    if k == "notice":
-        return f"{escape(e.level)}: {escape(e.message)}"
-    if k == "episode_finished":
-        return f"{'✅ succeeded' if e.success else '❌ failed'}: {escape(e.stop_reason)}"
-    return escape(k)
+    describe = _DESCRIBE.get(e.kind)
+    return describe(e) if describe is not None else escape(e.kind)
 
 
 class SessionViewer:

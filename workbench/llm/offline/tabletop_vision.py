@@ -10,12 +10,10 @@ vanished object is looked for by opening every closed box and the drawer in view
 
 from __future__ import annotations
 
-from workbench.core.types import Detection
+from workbench.core.types import Detection, Subgoal
 from workbench.llm.offline.canonical import parse_call
 from workbench.llm.offline.tabletop_language import COLOUR_ORDER, is_container
-from workbench.llm.offline.vision import Seen
-
-_NOTHING = ("", "nothing", "none", "(nothing)", "empty", "(none)")
+from workbench.llm.offline.vision import Seen, article, attribute, by_type, read_hand
 
 
 def _join(items: list[str]) -> str:
@@ -24,193 +22,133 @@ def _join(items: list[str]) -> str:
     return ", ".join(items[:-1]) + " and " + items[-1]
 
 
-def _a(word: str) -> str:
-    return f"an {word}" if word[:1].lower() in "aeiou" else f"a {word}"
-
-
-def _attr(dets: list[Detection], name: str) -> bool | None:
-    vals = [d.attributes[name] for d in dets if name in d.attributes]
-    return any(vals) if vals else None
-
-
 def _closed_containers(seen: dict[str, list[Detection]], obj: str) -> list[str]:
     """Closed boxes and the drawer in view, the same-coloured box first."""
-    closed = [t for t in seen if is_container(t) and _attr(seen[t], "open") is False]
+    closed = [t for t in seen if is_container(t) and attribute(seen[t], "open") is False]
     colour = next((c for c in COLOUR_ORDER if obj.startswith(c)), "")
     return sorted(closed, key=lambda t: (not (colour and t.startswith(colour)), t == "Drawer", t))
+
+
+def _not_in_view(
+    sg: Subgoal, target: str, seen: dict[str, list[Detection]], base: dict, may_hide: bool
+) -> Seen:
+    """``target`` is not in view: perhaps inside a closed box or the drawer in view, when it
+    ``may_hide`` there (``hidden``), else simply not on the table (``not_visible``)."""
+    closed = _closed_containers(seen, target)
+    if closed and may_hide:
+        return Seen.missing(
+            sg,
+            target,
+            f"No {target} is visible, but the {closed[0]} is closed; the {target} may be inside.",
+            "hidden",
+            container=closed[0],
+            **base,
+        )
+    return Seen.missing(
+        sg, target, f"I cannot see {article(target)} on the table.", "not_visible", **base
+    )
 
 
 def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     """Judge a failed tabletop subgoal against what the overview frame shows."""
     sg = parse_call(subgoal_text or "")
     if sg is None:
-        return Seen(
-            None,
-            subgoal_text,
-            False,
-            False,
-            f"I cannot read the step {subgoal_text!r}.",
-            "unreadable",
-        )
-    seen: dict[str, list[Detection]] = {}
-    for d in dets:
-        seen.setdefault(d.type, []).append(d)
-    held_seen = sorted({d.type for d in dets if d.attributes.get("held")})
-    believed = "" if (held_text or "").strip().lower() in _NOTHING else held_text.strip()
-    holding = held_seen if (held_seen or dets) else ([believed] if believed else [])
+        return Seen.unreadable(subgoal_text)
+    seen = by_type(dets)
+    holding, _, _ = read_hand(held_text, dets)
     base = {"held": holding, "surface": "Table"}
     o, act = sg.object, sg.action
     if act == "Put":
-        r = sg.receptacle or ""
-        if r not in seen:
-            closed = _closed_containers(seen, r)
-            if closed and not is_container(r):
-                return Seen(
-                    sg,
-                    r,
-                    False,
-                    False,
-                    f"No {r} is visible, but the {closed[0]} is closed; the {r} may be inside.",
-                    "hidden",
-                    container=closed[0],
-                    **base,
-                )
-            return Seen(
-                sg, r, False, False, f"I cannot see {_a(r)} on the table.", "not_visible", **base
-            )
-        if o not in holding:
-            if holding:
-                return Seen(
-                    sg,
-                    r,
-                    True,
-                    False,
-                    f"The gripper holds the {holding[0]}, not the {o}.",
-                    "wrong_held",
-                    **base,
-                )
-            where = " It lies on the table." if o in seen else ""
-            return Seen(
-                sg,
-                r,
-                True,
-                False,
-                f"Nothing is in the gripper; the {o} is not held.{where}",
-                "dropped",
-                **{**base, "held": []},
-            )
-        if is_container(r) and _attr(seen[r], "open") is False:
-            what = "drawer" if r == "Drawer" else "lid"
-            return Seen(
-                sg,
-                r,
-                True,
-                False,
-                f"The {r}'s {what} is closed, so nothing can go in.",
-                "closed",
-                **base,
-            )
-        return Seen(
-            sg,
-            r,
-            True,
-            True,
-            f"The {o} is in the gripper and the {r} is visible and ready.",
-            **base,
-        )
+        return _look_put(sg, sg.receptacle or "", seen, holding, base)
     if o not in seen and not (act == "Pickup" and o in holding):
-        closed = _closed_containers(seen, o)
-        if closed and act in ("Pickup", "Push"):
-            return Seen(
-                sg,
-                o,
-                False,
-                False,
-                f"No {o} is visible, but the {closed[0]} is closed; the {o} may be inside.",
-                "hidden",
-                container=closed[0],
-                **base,
-            )
-        return Seen(
-            sg, o, False, False, f"I cannot see {_a(o)} on the table.", "not_visible", **base
-        )
+        return _not_in_view(sg, o, seen, base, may_hide=act in ("Pickup", "Push"))
     if act == "Pickup":
         if o in holding:
-            return Seen(
-                sg, o, True, False, f"The gripper already holds the {o}.", "already_held", **base
+            return Seen.blocked(
+                sg, o, f"The gripper already holds the {o}.", "already_held", **base
             )
         if holding:
-            return Seen(
-                sg,
-                o,
-                True,
-                False,
-                f"The gripper is full: it holds the {holding[0]}.",
-                "hands_full",
-                **base,
+            return Seen.blocked(
+                sg, o, f"The gripper is full: it holds the {holding[0]}.", "hands_full", **base
             )
         if o in ("Table", "Plate", "Drawer") or o.endswith("Box"):
-            return Seen(
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The {o} is fixed to the table and cannot be picked up.",
                 "not_pickupable",
                 **base,
             )
-        return Seen(sg, o, True, True, f"The {o} is visible and the gripper is empty.", **base)
+        return Seen.fine(sg, o, f"The {o} is visible and the gripper is empty.", **base)
     if act in ("Open", "Close"):
         want = act == "Open"
-        if _attr(seen[o], "open") is want:
-            return Seen(
+        if attribute(seen[o], "open") is want:
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The {o} is already {'open' if want else 'closed'}.",
                 "already_open" if want else "already_closed",
                 **base,
             )
         if holding:
-            return Seen(
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The gripper holds the {holding[0]}; opening and closing need it empty.",
                 "hands_full",
                 **base,
             )
-        return Seen(
-            sg, o, True, True, f"The {o} is visible and {'closed' if want else 'open'}.", **base
-        )
+        return Seen.fine(sg, o, f"The {o} is visible and {'closed' if want else 'open'}.", **base)
     if act == "Push":
         if holding:
-            return Seen(
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The gripper holds the {holding[0]}; pushing needs it empty.",
                 "hands_full",
                 **base,
             )
         r = sg.receptacle
         if r and r not in seen:
-            return Seen(
+            return Seen.missing(
+                sg, r, f"I cannot see {article(r)} to push the {o} against.", "not_visible", **base
+            )
+        return Seen.fine(
+            sg, o, f"The {o} is visible on the table and the gripper is empty.", **base
+        )
+    return Seen.fine(sg, o, f"The {o} is visible.", **base)
+
+
+def _look_put(
+    sg: Subgoal, r: str, seen: dict[str, list[Detection]], holding: list[str], base: dict
+) -> Seen:
+    """Put: the place must be in view (and open, for a box or the drawer), the object held."""
+    o = sg.object
+    if r not in seen:
+        return _not_in_view(sg, r, seen, base, may_hide=not is_container(r))
+    if o not in holding:
+        if holding:
+            return Seen.blocked(
                 sg,
                 r,
-                False,
-                False,
-                f"I cannot see {_a(r)} to push the {o} against.",
-                "not_visible",
+                f"The gripper holds the {holding[0]}, not the {o}.",
+                "wrong_held",
                 **base,
             )
-        return Seen(
-            sg, o, True, True, f"The {o} is visible on the table and the gripper is empty.", **base
+        where = " It lies on the table." if o in seen else ""
+        return Seen.blocked(
+            sg,
+            r,
+            f"Nothing is in the gripper; the {o} is not held.{where}",
+            "dropped",
+            **{**base, "held": []},
         )
-    return Seen(sg, o, True, True, f"The {o} is visible.", **base)
+    if is_container(r) and attribute(seen[r], "open") is False:
+        what = "drawer" if r == "Drawer" else "lid"
+        return Seen.blocked(
+            sg, r, f"The {r}'s {what} is closed, so nothing can go in.", "closed", **base
+        )
+    return Seen.fine(sg, r, f"The {o} is in the gripper and the {r} is visible and ready.", **base)
 
 
 def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
@@ -226,10 +164,7 @@ def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
         what = f"The {r} is not in view; the closed {c} may hold it."
         todo = f"Insert Put({o}, Table), Open({c}), Pickup({o}) before {s}. Set the {o} down, open the {c}, then pick the {o} up again."
     elif p == "hidden":
-        by_type: dict[str, list[Detection]] = {}
-        for d in dets or []:
-            by_type.setdefault(d.type, []).append(d)
-        closed = _closed_containers(by_type, o) or [seen.container]
+        closed = _closed_containers(by_type(dets or []), o) or [seen.container]
         opens = ", ".join(f"Open({c})" for c in closed)
         what = (
             f"The {o} is not in view; it may be inside one of the closed containers in view "

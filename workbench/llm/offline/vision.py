@@ -9,6 +9,7 @@ it holds. A held object shows up as a detection with ``held=True``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 from workbench.core.types import Detection, Subgoal
 from workbench.llm.offline import affordances as af
@@ -53,23 +54,72 @@ class Seen:
     def valid(self) -> bool:
         return self.visible and self.feasible
 
+    @classmethod
+    def unreadable(cls, subgoal_text: str) -> Seen:
+        """The failed step is not a canonical call."""
+        return cls(
+            None,
+            subgoal_text,
+            False,
+            False,
+            f"I cannot read the step {subgoal_text!r}.",
+            "unreadable",
+        )
 
-def _by_type(dets: list[Detection]) -> dict[str, list[Detection]]:
+    @classmethod
+    def missing(cls, sg: Subgoal, target: str, reason: str, problem: str, **kw: Any) -> Seen:
+        """The target is not in view."""
+        return cls(sg, target, False, False, reason, problem, **kw)
+
+    @classmethod
+    def blocked(cls, sg: Subgoal, target: str, reason: str, problem: str, **kw: Any) -> Seen:
+        """The target is in view, but what the frame shows keeps the step from working."""
+        return cls(sg, target, True, False, reason, problem, **kw)
+
+    @classmethod
+    def fine(cls, sg: Subgoal, target: str, reason: str, **kw: Any) -> Seen:
+        """The target is in view and nothing in view prevents the step."""
+        return cls(sg, target, True, True, reason, **kw)
+
+
+NOTHING = ("", "nothing", "none", "(nothing)", "empty", "(none)")
+"""What the robot says it holds when it holds nothing."""
+
+
+def by_type(dets: list[Detection]) -> dict[str, list[Detection]]:
     out: dict[str, list[Detection]] = {}
     for d in dets:
         out.setdefault(d.type, []).append(d)
     return out
 
 
-def _attr(dets: list[Detection], name: str) -> bool | None:
+def attribute(dets: list[Detection], name: str) -> bool | None:
+    """Whether any of ``dets`` shows attribute ``name`` (``None``: none of them says)."""
     vals = [d.attributes[name] for d in dets if name in d.attributes]
     if not vals:
         return None
     return any(vals)
 
 
-def _a(word: str) -> str:
+def article(word: str) -> str:
     return f"an {word}" if word[:1].lower() in "aeiou" else f"a {word}"
+
+
+def read_hand(held_text: str, dets: list[Detection]) -> tuple[list[str], list[str], str]:
+    """What the hand holds: ``(holding, held_seen, believed)``.
+
+    ``held_seen`` are the types the frame shows held, ``believed`` what the robot believes it
+    holds (``""`` for nothing). The camera carries the held object in view, so a frame showing
+    the scene but nothing in hand means the hand is empty, whatever the robot believes (a grasp
+    can slip unnoticed): ``holding`` is ``held_seen``, unless the frame shows nothing
+    recognisable at all, when the belief stands in.
+    """
+    held_seen = sorted({d.type for d in dets if d.attributes.get("held")})
+    believed = (held_text or "").strip()
+    if believed.lower() in NOTHING:
+        believed = ""
+    holding = held_seen if (held_seen or dets) else ([believed] if believed else [])
+    return holding, held_seen, believed
 
 
 def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
@@ -77,7 +127,7 @@ def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     possible keeps failing (something in the way, another instance out of sight)."""
     res = _judge(subgoal_text, held_text, dets)
     if res.valid and res.subgoal is not None:
-        seen = _by_type(dets)
+        seen = by_type(dets)
         sg = res.subgoal
         if sg.action == "Put":
             res.occupant = _loose_inside(res.target, seen, exclude={sg.object})
@@ -94,101 +144,60 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     """
     sg = parse_call(subgoal_text or "")
     if sg is None:
-        return Seen(
-            None,
-            subgoal_text,
-            False,
-            False,
-            f"I cannot read the step {subgoal_text!r}.",
-            "unreadable",
-        )
-    seen = _by_type(dets)
-    held_seen = sorted({d.type for d in dets if d.attributes.get("held")})
-    believed = (held_text or "").strip()
-    if believed.lower() in ("", "nothing", "none", "(nothing)", "empty", "(none)"):
-        believed = ""
-    # The camera carries the held object in view, so a frame showing the scene but nothing in
-    # hand means the hand is empty, whatever the robot believes (a grasp can slip unnoticed).
-    holding = held_seen if (held_seen or dets) else ([believed] if believed else [])
+        return Seen.unreadable(subgoal_text)
+    seen = by_type(dets)
+    holding, held_seen, believed = read_hand(held_text, dets)
     surface = next((s for s in _SURFACES if s in seen), "")
     base = {"held": holding, "surface": surface}
     o, r, act = sg.object, sg.receptacle, sg.action
     if act == "Put":
         return _look_put(sg, o, r or o, seen, held_seen, believed, base)
     if o not in seen and not (act == "Pickup" and o in holding):
-        hidden_in = _closed_container(o, seen) if o in af.PICKUPABLE else ""
-        if hidden_in:
-            return Seen(
-                sg,
-                o,
-                False,
-                False,
-                f"No {o} is visible, but a closed {hidden_in} is in view; the {o} may be inside it.",
-                "hidden",
-                container=hidden_in,
-                **base,
-            )
-        return Seen(
-            sg,
-            o,
-            False,
-            False,
-            f"I cannot see {_a(o)} anywhere in this view.",
-            "not_visible",
-            **base,
-        )
+        return _not_in_view(sg, o, seen, base, f"I cannot see {article(o)} anywhere in this view.")
     dets_o = seen.get(o, [])
     if act == "Pickup":
         if o in af.LAMPS:
-            return Seen(
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The {o} is a lamp fixed in place; it is switched on, not picked up.",
                 "lamp",
                 **base,
             )
         if o in af.NOT_PICKUPABLE or (o not in af.PICKUPABLE and o in af.PLACE_TYPES):
-            return Seen(
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The {o} is furniture or an appliance and cannot be picked up.",
                 "not_pickupable",
                 **base,
             )
         if o in holding:
-            return Seen(
-                sg, o, True, False, f"The robot is already holding the {o}.", "already_held", **base
+            return Seen.blocked(
+                sg, o, f"The robot is already holding the {o}.", "already_held", **base
             )
         if holding:
-            return Seen(
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
-                f"The robot's hand is full: it is holding {_a(holding[0])}.",
+                f"The robot's hand is full: it is holding {article(holding[0])}.",
                 "hands_full",
                 **base,
             )
-        return Seen(sg, o, True, True, f"The {o} is visible and the hand is free.", **base)
+        return Seen.fine(sg, o, f"The {o} is visible and the hand is free.", **base)
     if act == "Slice":
-        if _attr(dets_o, "sliced") is True:
-            return Seen(sg, o, True, False, f"The {o} is already sliced.", "already_sliced", **base)
+        if attribute(dets_o, "sliced") is True:
+            return Seen.blocked(sg, o, f"The {o} is already sliced.", "already_sliced", **base)
         if not any(h in af.KNIVES for h in holding):
-            what = f"it holds {_a(holding[0])}" if holding else "its hand is empty"
-            return Seen(
+            what = f"it holds {article(holding[0])}" if holding else "its hand is empty"
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 f"The {o} is visible, but no knife is in the robot's hand ({what}).",
                 "no_knife",
                 **base,
             )
-        return Seen(sg, o, True, True, f"The {o} is visible and a knife is in hand.", **base)
+        return Seen.fine(sg, o, f"The {o} is visible and a knife is in hand.", **base)
     state = {
         "Open": ("open", True, "already_open", "open", "closed"),
         "Close": ("open", False, "already_closed", "closed", "open"),
@@ -197,22 +206,36 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     }.get(act)
     if state:
         attr, done_value, problem, done_word, todo_word = state
-        if _attr(dets_o, attr) is done_value:
-            return Seen(sg, o, True, False, f"The {o} is already {done_word}.", problem, **base)
-        if act == "ToggleOn" and o == "Microwave" and _attr(dets_o, "open") is True:
-            return Seen(
+        if attribute(dets_o, attr) is done_value:
+            return Seen.blocked(sg, o, f"The {o} is already {done_word}.", problem, **base)
+        if act == "ToggleOn" and o == "Microwave" and attribute(dets_o, "open") is True:
+            return Seen.blocked(
                 sg,
                 o,
-                True,
-                False,
                 "The Microwave door is open; it only runs with the door closed.",
                 "door_open",
                 **base,
             )
-        return Seen(sg, o, True, True, f"The {o} is visible and {todo_word}.", **base)
-    return Seen(
-        sg, o, True, True, f"The {o} is visible and nothing in view prevents {act}.", **base
-    )
+        return Seen.fine(sg, o, f"The {o} is visible and {todo_word}.", **base)
+    return Seen.fine(sg, o, f"The {o} is visible and nothing in view prevents {act}.", **base)
+
+
+def _not_in_view(
+    sg: Subgoal, target: str, seen: dict[str, list[Detection]], base: dict, reason: str
+) -> Seen:
+    """``target`` is not in view: perhaps hidden in a closed container in view (``hidden``),
+    else simply not here (``not_visible``, with ``reason``)."""
+    hidden_in = _closed_container(target, seen) if target in af.PICKUPABLE else ""
+    if hidden_in:
+        return Seen.missing(
+            sg,
+            target,
+            f"No {target} is visible, but a closed {hidden_in} is in view; the {target} may be inside it.",
+            "hidden",
+            container=hidden_in,
+            **base,
+        )
+    return Seen.missing(sg, target, reason, "not_visible", **base)
 
 
 def _look_put(
@@ -227,36 +250,10 @@ def _look_put(
     """Put: the receptacle must be in view, open and fit for the object, and the object held
     (a held object shows in the frame with ``held=True``)."""
     if target not in seen:
-        hidden_in = _closed_container(target, seen) if target in af.PICKUPABLE else ""
-        if hidden_in:
-            return Seen(
-                sg,
-                target,
-                False,
-                False,
-                f"No {target} is visible, but a closed {hidden_in} is in view; the {target} may be inside it.",
-                "hidden",
-                container=hidden_in,
-                **base,
-            )
-        return Seen(
-            sg,
-            target,
-            False,
-            False,
-            f"I cannot see {_a(target)} in this view.",
-            "not_visible",
-            **base,
-        )
-    if target in af.OPENABLE and _attr(seen[target], "open") is False:
-        return Seen(
-            sg,
-            target,
-            True,
-            False,
-            f"The {target} is closed, so nothing can be put into it.",
-            "closed",
-            **base,
+        return _not_in_view(sg, target, seen, base, f"I cannot see {article(target)} in this view.")
+    if target in af.OPENABLE and attribute(seen[target], "open") is False:
+        return Seen.blocked(
+            sg, target, f"The {target} is closed, so nothing can be put into it.", "closed", **base
         )
     if not af.accepts(target, o) or target in af.NOT_PICKUPABLE - af.RECEPTACLES:
         alt = next((s for s in _SURFACES if s in seen and af.accepts(s, o)), "") or next(
@@ -267,56 +264,43 @@ def _look_put(
             ),
             "",
         )
-        return Seen(
+        return Seen.blocked(
             sg,
             target,
-            True,
-            False,
-            f"The {target} does not take {_a(o)}.",
+            f"The {target} does not take {article(o)}.",
             "does_not_fit",
             container=alt,
             **base,
         )
     occupant = _occupant(target, o, seen)
     if occupant:
-        return Seen(
+        return Seen.blocked(
             sg,
             target,
-            True,
-            False,
-            f"The {target} already holds {_a(occupant)}, and it takes only one.",
+            f"The {target} already holds {article(occupant)}, and it takes only one.",
             "occupied",
             container=occupant,
             **base,
         )
     if not held:
         lost = f", although the robot believes it holds the {believed}" if believed else ""
-        return Seen(
+        return Seen.blocked(
             sg,
             target,
-            True,
-            False,
             f"Nothing is visible in the robot's hand{lost}; the {o} is not held.",
             "dropped",
             **{**base, "held": []},
         )
     if o not in held:
-        return Seen(
+        return Seen.blocked(
             sg,
             target,
-            True,
-            False,
-            f"The robot is holding {_a(held[0])}, not the {o}.",
+            f"The robot is holding {article(held[0])}, not the {o}.",
             "wrong_held",
             **{**base, "held": held},
         )
-    return Seen(
-        sg,
-        target,
-        True,
-        True,
-        f"The {o} is in hand and the {target} is visible and open to it.",
-        **base,
+    return Seen.fine(
+        sg, target, f"The {o} is in hand and the {target} is visible and open to it.", **base
     )
 
 
@@ -372,7 +356,7 @@ def container_order(obj: str) -> tuple[str, ...]:
 
 def _closed_container(obj: str, seen: dict[str, list[Detection]]) -> str:
     """The closed container in view most likely to hold ``obj`` ("" when none is in view)."""
-    closed = [c for c in CONTAINERS if c in seen and _attr(seen[c], "open") is False]
+    closed = [c for c in CONTAINERS if c in seen and attribute(seen[c], "open") is False]
     return next((c for c in container_order(obj) if c in closed), "")
 
 
@@ -414,10 +398,10 @@ def feedback_text(seen: Seen, knives_visible: list[str]) -> str:
         todo = f"Insert Open({seen.target}) before {s}."
     elif p == "does_not_fit":
         place = seen.container or "CounterTop"
-        what = f"The {seen.target} cannot hold {_a(o)}; it needs another place."
+        what = f"The {seen.target} cannot hold {article(o)}; it needs another place."
         todo = f"Replace {s} with Put({o}, {place})."
     elif p == "occupied":
-        what = f"The {seen.target} is taken: {_a(seen.container)} is already in it, and there is room for one."
+        what = f"The {seen.target} is taken: {article(seen.container)} is already in it, and there is room for one."
         aside = seen.surface or "CounterTop"
         todo = (
             f"Insert Put({o}, {aside}), Pickup({seen.container}), Put({seen.container}, {aside}), Pickup({o}) before {s}. "
