@@ -70,6 +70,17 @@ def plan(text: str) -> list[str]:
             "Put(RedBlock, Drawer) Pickup(GreenBlock) Put(GreenBlock, Drawer)",
         ),
         (
+            "Put the cups on the plate in reverse colour order.",
+            "Pickup(YellowCup) Put(YellowCup, Plate) Pickup(GreenCup) Put(GreenCup, YellowCup) "
+            "Pickup(BlueCup) Put(BlueCup, GreenCup) Pickup(RedCup) Put(RedCup, BlueCup)",
+        ),
+        (
+            "Put the blocks in the drawer in reverse order.",
+            "Open(Drawer) Pickup(RedBlock) Put(RedBlock, Drawer) Pickup(BlueBlock) "
+            "Put(BlueBlock, Drawer) Pickup(GreenBlock) Put(GreenBlock, Drawer) "
+            "Pickup(YellowBlock) Put(YellowBlock, Drawer)",
+        ),
+        (
             "Put all cups except the green one on the table.",
             "Pickup(RedCup) Put(RedCup, Table) Pickup(BlueCup) Put(BlueCup, Table) "
             "Pickup(YellowCup) Put(YellowCup, Table)",

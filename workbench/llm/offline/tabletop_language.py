@@ -195,6 +195,9 @@ class _Reader:
                 reading.ops.append(Op("push", o, dest))
             self._done(objs, verb)
             return
+        stackable = all(o.endswith(("Cup", "Block")) for o in objs) and not is_container(dest or "")
+        if verb == "place" and len(objs) > 1 and stackable and _STACKING.search(clause):
+            verb = "stack"  # "put the cups on the plate in colour order": a stack
         if verb == "stack":
             self._stack(objs, dest, clause, before)
             self._done(objs, verb)
@@ -283,6 +286,13 @@ class _Reader:
             self.last_objs = list(objs)
         self.last_verb = verb
         self.used.update(objs)
+
+
+_STACKING = re.compile(
+    r"\b(?:in|into)\s+(?:the\s+)?(?:reverse\w*\s+)?(?:color|rainbow)\s+order\b|\bin\s+reverse\b"
+    r"|\bon\s+top\s+of\s+(?:each\s+other|one\s+another)\b|\bat\s+the\s+(?:bottom|base)\b"
+)
+"""Order words that make several cups or blocks put on one place a stack."""
 
 
 def read_instruction(instruction: str, object_types: list[str]) -> Reading:
