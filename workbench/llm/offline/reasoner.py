@@ -203,11 +203,8 @@ class OfflineReasoner(ChatModel):
 
     def _tp_nostd(self, request: ChatRequest) -> str:
         types = object_types(request.inputs)
-        return _plan_answer(
-            build_plan(
-                interpret(self._instruction(request), types), types, _actions(request.inputs)
-            )
-        )
+        analysis = interpret(self._instruction(request), types)
+        return _plan_answer(build_plan(analysis, types, _actions(request.inputs), self.knife_habit))
 
     def _tp_fewshot(self, request: ChatRequest) -> str:
         """Imitate the first solved example of the same kind (objects substituted); with none,
