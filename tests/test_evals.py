@@ -165,6 +165,21 @@ def test_suite_is_identical_whatever_the_worker_count() -> None:
     assert one["n"] == len(tasks)
 
 
+def test_tabletop_episodes_run_in_a_fresh_world_whatever_ran_before() -> None:
+    from workbench.evals import suite as S
+    from workbench.evals.suites import suite_tasks
+
+    task = suite_tasks("tabletop-ur5e-v1")[0]
+    cfg = S.SuiteEvalConfig(suite="tabletop-ur5e-v1", inject_rate=0.3)
+    first = S.run_task(task, cfg)
+    world = S._WORKER["world:tabletop-ur5e-v1"]
+    again = S.run_task(task, cfg)
+    assert S._WORKER["world:tabletop-ur5e-v1"] is not world, "a new world per episode"
+    assert {k: v for k, v in first.items() if k != "wall_s"} == {
+        k: v for k, v in again.items() if k != "wall_s"
+    }
+
+
 def test_ray_executor_gives_the_local_report() -> None:
     ray = pytest.importorskip("ray", reason="ray is not installed (pip install 'workbench[ray]')")
     from workbench.evals.suite import SuiteEvalConfig, evaluate_suite

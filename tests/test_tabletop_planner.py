@@ -167,6 +167,22 @@ def test_validity_and_feedback_read_the_frame() -> None:
     assert "Insert Pickup(RedBlock) before" in answer("feedback", inputs, [box, dropped])
 
 
+def test_a_put_that_keeps_failing_on_a_full_plate_goes_to_the_table() -> None:
+    def det(t: str, bbox: tuple[int, int, int, int], **attributes: bool) -> Detection:
+        return Detection(type=t, instance=f"{t}_1", bbox=bbox, pixels=90, attributes=attributes)
+
+    plate = det("Plate", (100, 100, 160, 140))
+    held = det("GreenCup", (120, 20, 140, 50), held=True)
+    on = [det("RedCup", (105, 90, 125, 120)), det("BlueCup", (130, 95, 150, 125))]
+    beside = det("YellowCup", (200, 90, 220, 120))
+    inputs = {"subgoal": "Put(GreenCup, Plate)", "held": "GreenCup", "instruction": "x"}
+    fb = answer("feedback", inputs, [plate, held, *on, beside])
+    assert "the RedCup and BlueCup already stand on it" in fb
+    assert "Replace Put(GreenCup, Plate) with Put(GreenCup, Table)" in fb
+    # nothing on the plate in the frame: no reason to give up on it
+    assert "Retry Put(GreenCup, Plate)" in answer("feedback", inputs, [plate, held, beside])
+
+
 def test_the_suite_has_60_long_tasks_and_expert_plans_the_planner_matches() -> None:
     tasks = suite_tasks(SCENE)
     assert len(tasks) == 60 and len({t.id for t in tasks}) == 60

@@ -3,7 +3,8 @@
 SR is the fraction of episodes whose goal conditions all hold at the end; GC is micro-averaged
 as ALFRED does (satisfied conditions over all episodes divided by all conditions). Episodes are
 independent and seeded (placements, injected failures), so the report is the same whatever the
-executor or worker count. Worker processes each build their own world once and reset it per task.
+executor or worker count. Worker processes each build their own world once and reset it per task,
+or build a new one per task for worlds that ask for it (``fresh_per_episode``: the tabletop).
 """
 
 from __future__ import annotations
@@ -63,6 +64,13 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
     env = _setup(cfg, task.scene)
+    key = f"world:{task.scene}"
+    if getattr(env[key], "fresh_per_episode", False) and env.get("used:" + key):
+        from workbench.sim import load_world
+
+        env[key].close()
+        env[key] = load_world(task.scene)
+    env["used:" + key] = True
     ecfg = EpisodeConfig(
         scene=task.scene,
         seed=task.seed + cfg.seed,
@@ -78,7 +86,7 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
         runner = EpisodeRunner(
             ecfg,
-            world=env[f"world:{task.scene}"],
+            world=env[key],
             model=env["model"],
             session_dir=root / task.id,
             examples=env["examples"],

@@ -59,6 +59,10 @@ class TabletopWorld(BulletWorld):
     spec: TabletopSceneSpec
     scene: TabletopScene
     controller: TabletopController
+    fresh_per_episode = True
+    """Evaluations build a new world for every episode: a reused pybullet client can carry
+    contact and solver state from one episode into the next, and then which episodes a worker
+    ran before would change a result (reports must not depend on the worker count)."""
 
     def __init__(self, spec: TabletopSceneSpec, *, width: int = 320, height: int = 240) -> None:
         super().__init__(spec, width, height)

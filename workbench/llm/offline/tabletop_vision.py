@@ -151,6 +151,27 @@ def _look_put(
     return Seen.fine(sg, r, f"The {o} is in the gripper and the {r} is visible and ready.", **base)
 
 
+def _on_plate(dets: list[Detection], obj: str) -> list[str]:
+    """The loose objects in the frame standing on the plate (the bottom middle of their box
+    inside the plate's), other than ``obj`` and anything held."""
+    plates = [d for d in dets if d.type == "Plate"]
+    if not plates:
+        return []
+    x0, y0, x1, y1 = plates[0].bbox
+    out: list[str] = []
+    for d in dets:
+        if (
+            d.type == obj
+            or d.attributes.get("held")
+            or not d.type.endswith(("Cup", "Block", "Ball"))
+        ):
+            continue
+        cx, bottom = (d.bbox[0] + d.bbox[2]) / 2, d.bbox[3]
+        if x0 <= cx <= x1 and y0 <= bottom <= y1 + 2 and d.type not in out:
+            out.append(d.type)
+    return out
+
+
 def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
     sg = seen.subgoal
     if sg is None:
@@ -200,6 +221,12 @@ def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
     elif p == "not_visible":
         what = f"No {seen.target} is in view, and nothing in view could hide one."
         todo = f"Retry {s}."
+    elif sg.action == "Put" and sg.receptacle == "Plate" and _on_plate(dets or [], o):
+        # Reached only after the redo failed too: with things already standing on the plate,
+        # the likely reason is that no room is left on it.
+        on = _on_plate(dets or [], o)
+        what = f"The Plate looks full: the {_join(on)} already {'stands' if len(on) == 1 else 'stand'} on it."
+        todo = f"Replace {s} with Put({o}, Table). Set the {o} down on the table beside it."
     else:
         what = f"Everything {s} needs is in view; the arm probably missed."
         todo = f"Retry {s}."
