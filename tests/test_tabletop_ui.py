@@ -5,25 +5,15 @@ overview, objects and lids are frames of their own."""
 from __future__ import annotations
 
 import shutil
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import viser
+from ui_support import wait_for
 
 from workbench.prompts import default_prompts_dir
 from workbench.session.live import LiveConfig, LiveSession
 from workbench.ui.app import WorkbenchApp
-
-
-def wait_for(pred: Callable[[], bool], timeout: float = 90.0, what: str = "condition") -> None:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return
-        time.sleep(0.02)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 def test_the_arm_moves_grasps_and_places_in_the_3d_view(tmp_path: Path) -> None:

@@ -6,13 +6,13 @@ from __future__ import annotations
 
 import io
 import shutil
-import time
 import zipfile
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 import viser
+from ui_support import wait_for
 
 from workbench.prompts import REQUIRED_TEMPLATES, PromptLibrary, default_prompts_dir, parse_template
 from workbench.session.export import load_export
@@ -22,15 +22,6 @@ from workbench.ui.prompts_panel import default_template_names, default_template_
 from workbench.ui.text import escape
 
 INSTRUCTION = "Put a chilled apple slice on the dining table"
-
-
-def wait_for(pred: Callable[[], bool], timeout: float = 90.0, what: str = "condition") -> None:
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if pred():
-            return
-        time.sleep(0.02)
-    raise AssertionError(f"timed out waiting for {what}")
 
 
 @pytest.fixture

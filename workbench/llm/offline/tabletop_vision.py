@@ -180,6 +180,7 @@ def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
             "Q2: What should the robot do instead?\nA2: Keep the plan."
         )
     s, o, p = str(sg), sg.object, seen.problem
+    on_plate = _on_plate(dets or [], o) if (sg.action, sg.receptacle) == ("Put", "Plate") else []
     if p == "hidden" and sg.action == "Put":
         c, r = seen.container, seen.target
         what = f"The {r} is not in view; the closed {c} may hold it."
@@ -221,11 +222,10 @@ def feedback_text(seen: Seen, dets: list[Detection] | None = None) -> str:
     elif p == "not_visible":
         what = f"No {seen.target} is in view, and nothing in view could hide one."
         todo = f"Retry {s}."
-    elif sg.action == "Put" and sg.receptacle == "Plate" and _on_plate(dets or [], o):
+    elif on_plate:
         # Reached only after the redo failed too: with things already standing on the plate,
         # the likely reason is that no room is left on it.
-        on = _on_plate(dets or [], o)
-        what = f"The Plate looks full: the {_join(on)} already {'stands' if len(on) == 1 else 'stand'} on it."
+        what = f"The Plate looks full: the {_join(on_plate)} already {'stands' if len(on_plate) == 1 else 'stand'} on it."
         todo = f"Replace {s} with Put({o}, Table). Set the {o} down on the table beside it."
     else:
         what = f"Everything {s} needs is in view; the arm probably missed."
