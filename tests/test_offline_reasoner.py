@@ -328,6 +328,26 @@ def test_chilled_apple_slice_plan(reasoner: OfflineReasoner) -> None:
             "Put two spray bottles in the cabinet",
             "Pickup(SprayBottle) Open(Cabinet) Put(SprayBottle, Cabinet) Close(Cabinet) Pickup(SprayBottle) Open(Cabinet) Put(SprayBottle, Cabinet) Close(Cabinet)",
         ),
+        (
+            "move the rag from the cupboard to the tub",
+            "Open(Cabinet) Pickup(Cloth) Close(Cabinet) Put(Cloth, BathtubBasin)",
+        ),
+        (
+            "Take the mug out of the microwave, chill it and put it on the table",
+            "Open(Microwave) Pickup(Mug) Close(Microwave) Open(Fridge) Put(Mug, Fridge) Close(Fridge) Open(Fridge) Pickup(Mug) Close(Fridge) Put(Mug, DiningTable)",
+        ),
+        (
+            "Bring both pens from the drawer to the desk",
+            "Open(Drawer) Pickup(Pen) Close(Drawer) Put(Pen, Desk) Open(Drawer) Pickup(Pen) Close(Drawer) Put(Pen, Desk)",
+        ),
+        (
+            "Take the apple in the fridge and put it on the counter",
+            "Open(Fridge) Pickup(Apple) Close(Fridge) Put(Apple, CounterTop)",
+        ),
+        (
+            "Put the mug from the table in the microwave",
+            "Pickup(Mug) Open(Microwave) Put(Mug, Microwave) Close(Microwave)",
+        ),
     ],
 )
 def test_plans_follow_the_expert_skeletons(
@@ -349,6 +369,19 @@ def test_tp_follows_the_self_qa(reasoner: OfflineReasoner) -> None:
         ).text
     )
     assert str(plan[-1]) == "Put(Mug, Shelf)"
+
+
+def test_the_container_an_object_comes_from_is_in_the_self_qa() -> None:
+    instruction = "Take the cup out of the cabinet and put it in the sink"
+    a = interpret(instruction, VOCAB)
+    assert a.source == "Cabinet"
+    qa = write_std(a, VOCAB)
+    assert "The Cabinet holds the Cup, so it is opened before the pickup" in qa
+    assert read_qa(qa, instruction, VOCAB).source == "Cabinet"
+    edited = qa.replace("The Cabinet holds the Cup", "The Cabinet was mentioned with the Cup")
+    assert read_qa(edited, instruction, VOCAB).source == ""
+    # a sliced piece is cut where the whole lies; only a whole object is taken out
+    assert interpret("Take the apple from the fridge and slice it", VOCAB).source == ""
 
 
 def test_cot_and_no_std_variants(reasoner: OfflineReasoner) -> None:

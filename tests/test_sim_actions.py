@@ -242,6 +242,23 @@ def test_pick_two_picks_a_second_instance(w: KitchenWorld) -> None:
     assert second != first
 
 
+def test_a_pickup_right_after_an_open_takes_from_that_container(w: KitchenWorld) -> None:
+    w.place_object("Apple_2", "Fridge_1")
+    ok(w, "Open", "Fridge")
+    assert w.state.just_opened == "Fridge_1"
+    x, y, yaw = w.state.agent
+    ax, ay = w.controller.object_point("Apple_1")[:2]
+    w.state.agent = (float(ax), float(ay), yaw)  # now Apple_1 is the nearer apple
+    assert w.controller.select_object("Apple") == "Apple_2"
+    w.state.just_opened = None
+    assert w.controller.select_object("Apple") == "Apple_1"
+    w.state.agent = (x, y, yaw)
+    w.state.just_opened = "Fridge_1"
+    assert ok(w, "Pickup", "Apple").instance == "Apple_2"
+    ok(w, "Close", "Fridge")
+    assert w.state.just_opened is None
+
+
 def test_compatibility_table_matches_domain_counts() -> None:
     counts = {
         "CounterTop": 58,

@@ -7,7 +7,8 @@ Each subgoal ``(action, object[, receptacle])`` runs in three phases:
 2. *Instance choice and navigation* (:mod:`workbench.sim.queries`): for a Pickup or Slice, the
    instances not enclosed in a closed container first, then the nearest to the agent (right after
    a Put of the same type, a *different* instance than the one just put down, so "Pickup Spoon"
-   twice fetches two spoons; right after putting something into a mug, that mug); for a Put, an
+   twice fetches two spoons; right after putting something into a mug, that mug; right after
+   opening a container, one inside it); for a Put, an
    open, accepting, roomy receptacle instance — the one this type went into before, if any —
    nearest to the agent; for Open/Close/Toggle the nearest instance. The agent walks the free
    floor to a standing pose facing the target (see :mod:`workbench.sim.navigation`) and the head
@@ -207,6 +208,7 @@ class Controller(SceneQueries):
                 self.state.put_into[subgoal.object] = out.instance
             elif act != "Pickup":
                 self.state.last_put = None
+            self.state.just_opened = out.instance if act == "Open" else None
         return out
 
     def _fail(

@@ -140,7 +140,8 @@ class SceneQueries:
 
         Order: not the instance of this type that was just put down (Pick Two picks a second
         one), not enclosed in a closed container, the receptacle something was just put into
-        (Stack picks up that mug), nearest.
+        (Stack picks up that mug), inside the container just opened ("open the fridge, take the
+        apple"), nearest.
         """
         cands = [o for o in self.active_objects(typ) if not self.state.objects[o].held]
         if not cands:
@@ -148,12 +149,14 @@ class SceneQueries:
         lp = self.state.last_put
         just_put = lp[1] if lp is not None and lp[0] == typ else None
         filled = lp[1] if lp is not None else None
+        opened = self.state.just_opened
 
         def key(o: str):
             return (
                 just_put is not None and self.state.objects[o].parent == just_put,
                 self.enclosed(o),
                 o != filled,
+                opened is not None and self.root_furniture(o) != opened,
                 round(self.horizontal_distance(self.object_point(o)), 6),
                 o,
             )

@@ -72,6 +72,9 @@ class WorldState:
     last_put: tuple[str, str] | None = None
     """``(object type, receptacle id)`` of the latest Put, until another action intervenes: the
     next Pickup of that type prefers a different instance (Pick Two)."""
+    just_opened: str | None = None
+    """The container the latest action opened, until another action: a Pickup right after an
+    Open takes an object from inside it ("open the fridge, take the apple")."""
     put_into: dict[str, str] = field(default_factory=dict)
     """Object type -> the receptacle instance an object of that type was last put into."""
 

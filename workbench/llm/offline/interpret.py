@@ -62,6 +62,9 @@ class TaskAnalysis:
     """The slicing tool, when ``object_sliced``."""
     knife_place: str = ""
     """Where the instruction says to leave the knife after slicing, if it says so."""
+    source: str = ""
+    """A closed container the instruction says the (whole, unsliced) target is taken out of;
+    the plan opens it before the pickup and closes it after."""
     lamp_off: bool = False
     """Examine: the instruction literally asks to switch the lamp *off*."""
     push: bool = False
@@ -355,6 +358,7 @@ class _Interpreter(Reading):
             parent_target=parent,
             knife=self.knife_type() if sliced else "",
             knife_place=self.knife_place() if sliced else "",
+            source="" if sliced else self.source(target),
         )
 
     def _pushed(self) -> TaskAnalysis:
@@ -742,6 +746,7 @@ class _Interpreter(Reading):
             knife=self.knife_type() if sliced else "",
             knife_place=(self.knife_in or self.knife_place()) if sliced and not cut_in else "",
             cut_in_container=cut_in and sliced,
+            source="" if sliced or o_type != o.type else self.source(o),
         )
 
 

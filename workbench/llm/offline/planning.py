@@ -6,7 +6,8 @@ take, close), cool in the fridge (open, put, close, open, take, close), clean in
 down, take a slice), examine under a lamp (take, lamp on), stack (object into the container,
 container onto the place; an object cut inside its container goes in whole and is sliced
 there), pick two (the place routine twice). Openable destinations are
-opened before and closed after the put, as the expert does.
+opened before and closed after the put, as the expert does; so is a closed container the
+instruction says the object is taken out of.
 """
 
 from __future__ import annotations
@@ -61,6 +62,14 @@ def put(obj: str, receptacle: str) -> list[Subgoal]:
             sg,
             Subgoal(action="Close", object=receptacle),
         ]
+    return [sg]
+
+
+def take(obj: str, source: str = "") -> list[Subgoal]:
+    """Pickup, wrapped in Open/Close when the object is taken out of a closed container."""
+    sg = Subgoal(action="Pickup", object=obj)
+    if source in af.OPENABLE:
+        return [Subgoal(action="Open", object=source), sg, Subgoal(action="Close", object=source)]
     return [sg]
 
 
@@ -145,9 +154,7 @@ def build_plan(
             Subgoal(action="Slice", object=whole),
         ]
     steps: list[Subgoal] = (
-        slice_first(a, g, knife_habit)
-        if a.object_sliced
-        else [Subgoal(action="Pickup", object=obj)]
+        slice_first(a, g, knife_habit) if a.object_sliced else take(obj, a.source)
     )
     if a.task_type == "Examine":
         action = "ToggleOff" if a.lamp_off else "ToggleOn"
@@ -169,5 +176,5 @@ def build_plan(
         ]
     steps += put(obj, dest)
     if a.task_type == "Pick Two":
-        steps += [Subgoal(action="Pickup", object=obj), *put(obj, dest)]
+        steps += [*take(obj, a.source), *put(obj, dest)]
     return steps

@@ -320,6 +320,35 @@ class Reading:
             )
         return ok
 
+    def source(self, target: Mention | None) -> str:
+        """The closed container ``target`` is taken out of, if the instruction says so: "take the
+        mug *out of the microwave*", "the cloth *from the cabinet*", "take the apple *in the
+        fridge*". The expert opens it before the pickup and closes it after."""
+        if target is None:
+            return ""
+        tc = self.clause(target)
+        for m in self.mentions:
+            if m.start < target.end or m.type not in af.OPENABLE or not self.is_place(m):
+                continue
+            between = self.mentions[self.mentions.index(target) + 1 : self.mentions.index(m)]
+            if any(self.is_object(b) for b in between):
+                return ""  # the place belongs to another object
+            taken_from = m.prep == "from"
+            where_it_is = (
+                m.prep == "in"
+                and m.prep_word not in DIRECTIONAL
+                and tc.kind == "take"
+                and self.clause(m).index == tc.index
+            )
+            if taken_from or where_it_is:
+                self.cues.append(
+                    f"'{m.prep_word} the {m.phrase}' → the {target.phrase} is taken out of the"
+                    f" {m.type}, opened first and closed after"
+                )
+                return m.type
+            return ""
+        return ""
+
     def taking_place(self, place: str, obj: str) -> str:
         """``place``, or when it cannot take ``obj`` the surface the words most likely meant: a
         bottle "on the sink" stands on the counter around it, a pan "on the shelf" or "on the

@@ -82,7 +82,7 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
         verb, _, appliance = _STATE_VERB[a.task_type]
         appliance = g.best(appliance)
         if not a.object_sliced:
-            out.append(f"pick up the {t}")
+            out.append(_pick_up(a))
         if a.task_type == "Clean":
             out.append(
                 f"rinse the {t} in the {appliance}: put it in, turn the {g.best('Faucet')} on and off, and pick it up again"
@@ -96,7 +96,7 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
                 f"cool the {t} in the {appliance}: open it, put the {t} in, close it, open it again, take the {t} out and close it"
             )
     elif not a.object_sliced:
-        out.append(f"pick up the {t}")
+        out.append(_pick_up(a))
     r = a.parent_target
     if a.task_type == "Stack":
         m = a.mrecep_target
@@ -104,10 +104,17 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
         out.append(f"pick up the {m}, which carries the {t}, and put it {prep(r)} the {r}")
     elif a.task_type == "Pick Two":
         out.append(f"put the first {t} {prep(r)} the {r}")
-        out.append(f"pick up a second {t} and put it {prep(r)} the {r} as well")
+        second = f"take a second {t} out of the {a.source}" if a.source else f"pick up a second {t}"
+        out.append(f"{second} and put it {prep(r)} the {r} as well")
     else:
         out.append(f"put the {t} {prep(r)} the {r}")
     return out
+
+
+def _pick_up(a: TaskAnalysis) -> str:
+    if a.source:
+        return f"take the {a.target} out of the {a.source}: open it, pick up the {a.target} and close it"
+    return f"pick up the {a.target}"
 
 
 def _gerunds(a: TaskAnalysis) -> list[str]:
@@ -210,6 +217,10 @@ def write_std(
     elif a.task_type == "Examine":
         tools.append(
             f"the {a.toggle_target} to look at the {t} by its light; the lamp itself is not picked up"
+        )
+    if a.source:
+        tools.append(
+            f"the {a.source} holds the {t}, so it is opened before the pickup and closed after it"
         )
     if a.parent_target in af.OPENABLE and a.task_type != "Examine":
         tools.append(
@@ -365,6 +376,8 @@ def read_qa(qa: str, instruction: str, object_types: list[str] | tuple[str, ...]
             changes["mrecep_target"] = mrecep
     else:
         changes["mrecep_target"] = ""
+    source = _first(text, [rf"\bthe {_WORDS} holds the\b"], g)
+    changes["source"] = source if source in af.OPENABLE else ""
     knife = re.search(r"\b(ButterKnife|Knife)\b", text)
     if knife and changes.get("object_sliced", base.object_sliced):
         changes["knife"] = knife.group(1)
