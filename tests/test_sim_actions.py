@@ -259,6 +259,35 @@ def test_a_pickup_right_after_an_open_takes_from_that_container(w: KitchenWorld)
     assert w.state.just_opened is None
 
 
+def test_pick_two_picks_a_second_instance_across_a_container_opened_between(
+    w: KitchenWorld,
+) -> None:
+    first = ok(w, "Pickup", "Apple").instance
+    ok(w, "Put", "Apple", "CounterTop")
+    ok(w, "Open", "Fridge")
+    second = ok(w, "Pickup", "Apple").instance
+    assert second != first
+    ok(w, "Close", "Fridge")
+
+
+def test_close_acts_on_the_open_instance(w: KitchenWorld) -> None:
+    first = ok(w, "Open", "Cabinet").instance
+    by_first = w.state.agent
+    ok(w, "Close", "Cabinet")
+    ok(w, "Pickup", "Apple")
+    near_b = ok(w, "Open", "Cabinet").instance  # the cabinet nearest the dining table
+    by_b = w.state.agent
+    ok(w, "Close", "Cabinet")
+    assert near_b != first
+    w.state.agent = by_first
+    opened = ok(w, "Open", "Cabinet").instance
+    assert opened == first
+    w.state.agent = by_b  # standing at the other cabinet, which is closed
+    assert ok(w, "Close", "Cabinet").instance == opened
+    out = w.execute(sg("Close", "Cabinet"))
+    assert not out.success and out.reason == R.ALREADY_CLOSED
+
+
 def test_compatibility_table_matches_domain_counts() -> None:
     counts = {
         "CounterTop": 58,

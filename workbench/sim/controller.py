@@ -7,12 +7,12 @@ Each subgoal ``(action, object[, receptacle])`` runs in three phases:
 2. *Instance choice and navigation* (:mod:`workbench.sim.queries`): for a Pickup or Slice, the
    instances not enclosed in a closed container first, then the nearest to the agent (right after
    a Put of the same type, a *different* instance than the one just put down, so "Pickup Spoon"
-   twice fetches two spoons; right after putting something into a mug, that mug; right after
-   opening a container, one inside it); for a Put, an
-   open, accepting, roomy receptacle instance — the one this type went into before, if any —
-   nearest to the agent; for Open/Close/Toggle the nearest instance. The agent walks the free
-   floor to a standing pose facing the target (see :mod:`workbench.sim.navigation`) and the head
-   camera looks at it.
+   twice fetches two spoons, even with a container opened in between; right after putting
+   something into a mug, that mug; right after opening a container, one inside it); for a Put,
+   an open, accepting, roomy receptacle instance — the one this type went into before, if any —
+   nearest to the agent; for Open/Toggle the nearest instance, for Close the nearest open one.
+   The agent walks the free floor to a standing pose facing the target (see
+   :mod:`workbench.sim.navigation`) and the head camera looks at it.
 3. *State checks and the action*: hands full / nothing held / wrong object held / no knife,
    within reach, visible in the egocentric frame (enough segmentation pixels), open / closed /
    on / off, door open, already sliced, room on the receptacle. Then the action and its side
@@ -206,8 +206,12 @@ class Controller(SceneQueries):
             if act == "Put" and out.instance:
                 self.state.last_put = (subgoal.object, out.instance)
                 self.state.put_into[subgoal.object] = out.instance
-            elif act != "Pickup":
-                self.state.last_put = None
+            elif act != "Pickup" and not (
+                act in ("Open", "Close")
+                and self.state.last_put is not None
+                and out.instance != self.state.last_put[1]
+            ):
+                self.state.last_put = None  # opening another container keeps it (Pick Two)
             self.state.just_opened = out.instance if act == "Open" else None
         return out
 
@@ -270,10 +274,12 @@ class Controller(SceneQueries):
         self, sg: Subgoal, on_motion, hooks, *, clear_of_door: bool
     ) -> tuple[str, Mover, Outcome | None]:
         """Walk to face the nearest instance of the subgoal's furniture type (Open, Close,
-        Toggle) and check it is at hand; ``clear_of_door``: stand outside its door's sweep."""
-        inst = self.nearest(
-            self.furniture_of(sg.object), lambda f: self.scene.furniture[f].interact_point
-        )
+        Toggle; a Close the nearest *open* one, if any is) and check it is at hand;
+        ``clear_of_door``: stand outside its door's sweep."""
+        cands = self.furniture_of(sg.object)
+        if sg.action == "Close":
+            cands = [f for f in cands if self.state.furniture[f].open] or cands
+        inst = self.nearest(cands, lambda f: self.scene.furniture[f].interact_point)
         assert inst is not None
         fur = self.scene.furniture[inst]
         forbid = inst if clear_of_door else None
