@@ -345,6 +345,14 @@ def test_chilled_apple_slice_plan(reasoner: OfflineReasoner) -> None:
             "Open(Fridge) Pickup(Apple) Close(Fridge) Put(Apple, CounterTop)",
         ),
         (
+            "take a dish to the table to put the tissue box on it",
+            "Pickup(Plate) Put(Plate, DiningTable) Pickup(TissueBox) Put(TissueBox, Plate)",
+        ),
+        (
+            "Pick up the mug, put the pencil in it and put it on the desk",
+            "Pickup(Pencil) Put(Pencil, Mug) Pickup(Mug) Put(Mug, Desk)",
+        ),
+        (
             "Put the mug from the table in the microwave",
             "Pickup(Mug) Open(Microwave) Put(Mug, Microwave) Close(Microwave)",
         ),
@@ -382,6 +390,20 @@ def test_the_container_an_object_comes_from_is_in_the_self_qa() -> None:
     assert read_qa(edited, instruction, VOCAB).source == ""
     # a sliced piece is cut where the whole lies; only a whole object is taken out
     assert interpret("Take the apple from the fridge and slice it", VOCAB).source == ""
+
+
+def test_a_container_moved_first_is_in_the_self_qa() -> None:
+    instruction = "Move the bowl to the counter, then put a spoon in the bowl"
+    a = interpret(instruction, VOCAB)
+    assert (a.task_type, a.mrecep_target, a.container_first) == ("Stack", "Bowl", True)
+    qa = write_std(a, VOCAB)
+    assert "pick up the Bowl and put it on the CounterTop first" in qa
+    back = read_qa(qa, instruction, VOCAB)
+    assert back.container_first and back.mrecep_target == "Bowl"
+    plan = build_plan(back, VOCAB)
+    assert [str(s) for s in plan][:2] == ["Pickup(Bowl)", "Put(Bowl, CounterTop)"]
+    edited = qa.replace("on the CounterTop first", "on the CounterTop")
+    assert not read_qa(edited, instruction, VOCAB).container_first
 
 
 def test_cot_and_no_std_variants(reasoner: OfflineReasoner) -> None:

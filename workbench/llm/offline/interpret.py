@@ -65,6 +65,9 @@ class TaskAnalysis:
     source: str = ""
     """A closed container the instruction says the (whole, unsliced) target is taken out of;
     the plan opens it before the pickup and closes it after."""
+    container_first: bool = False
+    """Stack: the container is moved to its place before the object goes in ("take a plate to
+    the table and put the keys on it")."""
     lamp_off: bool = False
     """Examine: the instruction literally asks to switch the lamp *off*."""
     push: bool = False
@@ -747,7 +750,33 @@ class _Interpreter(Reading):
             knife_place=(self.knife_in or self.knife_place()) if sliced and not cut_in else "",
             cut_in_container=cut_in and sliced,
             source="" if sliced or o_type != o.type else self.source(o),
+            container_first=not sliced and not cut_in and self._container_first(o, m),
         )
+
+    def _container_first(self, o: Mention, m: Mention) -> bool:
+        """The container is moved to a place in a clause before the one that puts the object in
+        it: "take a dish to the table to put the tissue box on it", "grab the plate, put it on
+        the table, put the keys in it", "move the cup to the sink and put a knife in the cup"."""
+        oc = self.clause(o).index
+        for r in self.mentions:
+            if r.start >= o.start:
+                return False
+            if r.type != m.type or r.prep is not None or self.clause(r).index >= oc:
+                continue
+            moved = any(
+                d.start > r.end
+                and self.clause(r).index <= self.clause(d).index < oc
+                and self.is_place(d)
+                and d.prep in DEST_ROLES
+                and d.type != m.type
+                for d in self.mentions
+            )
+            if moved:
+                self.cues.append(
+                    f"the {r.phrase} is moved before the {o.phrase} goes in it → the {r.phrase} first"
+                )
+                return True
+        return False
 
 
 __all__ = ["TASK_TYPES", "TaskAnalysis", "interpret"]

@@ -5,9 +5,9 @@ take, close), cool in the fridge (open, put, close, open, take, close), clean in
 (put, faucet on, faucet off, take), slice with a knife (take the knife, slice, put the knife
 down, take a slice), examine under a lamp (take, lamp on), stack (object into the container,
 container onto the place; an object cut inside its container goes in whole and is sliced
-there), pick two (the place routine twice). Openable destinations are
-opened before and closed after the put, as the expert does; so is a closed container the
-instruction says the object is taken out of.
+there; a container moved before the object goes in goes first), pick two (the place routine
+twice). Openable destinations are opened before and closed after the put, as the expert does;
+so is a closed container the instruction says the object is taken out of.
 """
 
 from __future__ import annotations
@@ -152,6 +152,14 @@ def build_plan(
             Subgoal(action="Put", object=whole, receptacle=m),
             Subgoal(action="Pickup", object=a.knife or g.best(*af.KNIVES)),
             Subgoal(action="Slice", object=whole),
+        ]
+    if a.task_type == "Stack" and a.mrecep_target and a.container_first and not a.object_sliced:
+        m = a.mrecep_target
+        return [
+            Subgoal(action="Pickup", object=m),
+            *put(m, a.parent_target or g.best("CounterTop", "DiningTable")),
+            *take(obj, a.source),
+            Subgoal(action="Put", object=obj, receptacle=m),
         ]
     steps: list[Subgoal] = (
         slice_first(a, g, knife_habit) if a.object_sliced else take(obj, a.source)

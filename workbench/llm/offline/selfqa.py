@@ -98,7 +98,11 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
     elif not a.object_sliced:
         out.append(_pick_up(a))
     r = a.parent_target
-    if a.task_type == "Stack":
+    if a.task_type == "Stack" and a.container_first and not a.object_sliced:
+        m = a.mrecep_target
+        out.insert(len(out) - 1, f"pick up the {m} and put it {prep(r)} the {r} first")
+        out.append(f"put the {t} {prep(m)} the {m}, which then carries the {t}")
+    elif a.task_type == "Stack":
         m = a.mrecep_target
         out.append(f"put the {t} {prep(m)} the {m}")
         out.append(f"pick up the {m}, which carries the {t}, and put it {prep(r)} the {r}")
@@ -370,7 +374,16 @@ def read_qa(qa: str, instruction: str, object_types: list[str] | tuple[str, ...]
             changes["parent_target"] = dest
     if kind == "Stack":
         mrecep = _first(
-            text, [rf"\bthe {_WORDS} carries the\b", rf"\bpick up the {_WORDS}, which carries\b"], g
+            text,
+            [
+                rf"\bthe {_WORDS} carries the\b",
+                rf"\bpick up the {_WORDS}, which carries\b",
+                rf"\bthe {_WORDS}, which then carries\b",
+            ],
+            g,
+        )
+        changes["container_first"] = bool(
+            re.search(r"\bput it (?:in|on|at) the [A-Za-z ]+ first\b", text)
         )
         if mrecep:
             changes["mrecep_target"] = mrecep
