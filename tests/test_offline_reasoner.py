@@ -353,6 +353,10 @@ def test_chilled_apple_slice_plan(reasoner: OfflineReasoner) -> None:
             "Pickup(Pencil) Put(Pencil, Mug) Pickup(Mug) Put(Mug, Desk)",
         ),
         (
+            "Pick up the laptop and turn on the lamp",
+            "Close(Laptop) Pickup(Laptop) ToggleOn(DeskLamp)",
+        ),
+        (
             "Put the mug from the table in the microwave",
             "Pickup(Mug) Open(Microwave) Put(Mug, Microwave) Close(Microwave)",
         ),

@@ -66,8 +66,11 @@ def put(obj: str, receptacle: str) -> list[Subgoal]:
 
 
 def take(obj: str, source: str = "") -> list[Subgoal]:
-    """Pickup, wrapped in Open/Close when the object is taken out of a closed container."""
+    """Pickup, wrapped in Open/Close when the object is taken out of a closed container; a
+    laptop is shut before it is carried (ALFRED closes one when it is picked up)."""
     sg = Subgoal(action="Pickup", object=obj)
+    if obj == "Laptop":
+        return [Subgoal(action="Close", object=obj), sg]
     if source in af.OPENABLE:
         return [Subgoal(action="Open", object=source), sg, Subgoal(action="Close", object=source)]
     return [sg]

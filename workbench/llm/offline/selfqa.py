@@ -116,6 +116,8 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
 
 
 def _pick_up(a: TaskAnalysis) -> str:
+    if a.target == "Laptop":
+        return "close the Laptop, which is carried shut, and pick it up"
     if a.source:
         return f"take the {a.target} out of the {a.source}: open it, pick up the {a.target} and close it"
     return f"pick up the {a.target}"
