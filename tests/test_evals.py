@@ -142,6 +142,14 @@ def test_cli_report_dir_writes_json_markdown_and_png(tmp_path) -> None:
     assert len(report["episodes"]) == 20
     md = (out / "report.md").read_text()
     assert "| Task type | n | Subgoal ACC | Relaxed ACC |" in md
+    misses = {t: sum(k.values()) for t, k in report["differences"]["by_task_type"].items()}
+    for t, row in report["by_task_type"].items():
+        assert misses[t] == sum(
+            1 for e in report["episodes"] if e["task_type"] == t and not e["exact"]
+        )
+        assert row["n"] >= misses[t]
+    assert all((e["difference"] == []) == e["exact"] for e in report["episodes"])
+    assert "| Task type | misses | knife rest only | Open/Close only | names only |" in md
     assert (out / "by_task_type.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "| Task type |" in p.stdout  # without --json the Markdown table goes to stdout
 

@@ -4,7 +4,14 @@ from __future__ import annotations
 
 import pytest
 
-from workbench.evals.metrics import error_categories, exact_match, relax, relaxed_match
+from workbench.evals.metrics import (
+    difference,
+    error_categories,
+    exact_match,
+    relax,
+    relaxed_match,
+    substitutions,
+)
 
 P = ("Pickup", "Apple", None)
 PUT = ("Put", "Apple", "DiningTable")
@@ -224,3 +231,70 @@ def test_relaxed_pan_and_spoon_name_two_kinds_each() -> None:
     assert not relaxed_match(
         pan, [("Pickup", "Cup", None), ("Put", "Cup", "DiningTable")], "cup pan"
     )
+
+
+SLICE_COOL = [
+    ("Pickup", "Knife", None),
+    ("Slice", "Apple", None),
+    ("Put", "Knife", "CounterTop"),
+    ("Pickup", "AppleSliced", None),
+    ("Open", "Fridge", None),
+    ("Put", "AppleSliced", "Fridge"),
+    ("Close", "Fridge", None),
+]
+
+
+def _swap(steps, old, new):
+    return [tuple(new if x == old else x for x in s) for s in steps]
+
+
+@pytest.mark.parametrize(
+    ("expert", "kind"),
+    [
+        (SLICE_COOL, ()),
+        (_swap(SLICE_COOL, "Knife", "ButterKnife"), ("names",)),
+        (
+            [
+                *SLICE_COOL[:2],
+                ("Open", "Cabinet", None),
+                ("Put", "Knife", "Cabinet"),
+                ("Close", "Cabinet", None),
+                *SLICE_COOL[3:],
+            ],
+            ("knife_rest",),
+        ),
+        (
+            [("Open", "Drawer", None), *SLICE_COOL[:1], ("Close", "Drawer", None), *SLICE_COOL[1:]],
+            ("open_close",),
+        ),
+        (
+            [
+                ("Open", "Drawer", None),
+                ("Pickup", "ButterKnife", None),
+                ("Close", "Drawer", None),
+                *_swap(SLICE_COOL[1:], "Knife", "ButterKnife"),
+            ],
+            ("open_close", "names"),
+        ),
+        (
+            [
+                ("Pickup", "Apple", None),
+                ("Open", "Fridge", None),
+                ("Put", "Apple", "Fridge"),
+                ("Close", "Fridge", None),
+            ],
+            ("other",),
+        ),
+    ],
+)
+def test_difference_names_what_a_miss_comes_down_to(expert, kind) -> None:
+    assert difference(SLICE_COOL, expert) == kind
+    assert difference(None, expert) == ("other",)
+
+
+def test_substitutions_list_the_differing_names_once() -> None:
+    expert = _swap(_swap(SLICE_COOL, "Knife", "ButterKnife"), "CounterTop", "DiningTable")
+    assert substitutions(SLICE_COOL, expert) == [
+        ("Knife", "ButterKnife"),
+        ("CounterTop", "DiningTable"),
+    ]

@@ -55,6 +55,16 @@ kinds the instruction does not tell apart.
 differs), ``wrong_receptacle`` (same actions and objects, some receptacle differs),
 ``missing_step`` (expert steps absent from the prediction), ``extra_step`` (predicted steps
 absent from the expert's). An episode can have several.
+
+**What a miss comes down to** (:func:`difference`), to tell planner mistakes from facts an
+instruction does not state: the smallest set of these normalisations under which an exact miss
+agrees with the expert, narrowest first — ``knife_rest`` (each Put of a knife after a Slice
+dropped, with an Open/Close wrapped around it: where the tool was laid down), ``open_close``
+(every Open and Close dropped: which containers hid things or had to be opened), ``names``
+(only the actions compared, not their objects and receptacles: which type of thing was used,
+such as a ``ButterKnife`` for "knife"). ``other`` when none of them makes the plans agree (a
+step the prediction lacks or adds, such as an unasked slice or a different task). The names
+that differ in ``names``-only misses are counted as *substitutions* (predicted → expert).
 """
 
 from __future__ import annotations
@@ -62,6 +72,7 @@ from __future__ import annotations
 import re
 from collections import Counter
 from collections.abc import Iterable, Sequence
+from itertools import combinations
 
 Triple = tuple[str, str, str | None]
 
@@ -263,3 +274,58 @@ def error_categories(
     if not (ce - cp) and not (cp - ce):
         errs.append("wrong_order")
     return errs
+
+
+DIFFERENCES = ("knife_rest", "open_close", "names")
+"""The normalisations :func:`difference` tries, alone and in combination, narrowest first."""
+
+
+def _without_knife_rests(steps: list[Triple]) -> list[Triple]:
+    drop: set[int] = set()
+    sliced = False
+    for k, (a, o, r) in enumerate(steps):
+        if a == "Slice":
+            sliced = True
+        elif sliced and a == "Put" and o in TOOLS:
+            drop.add(k)
+            if k > 0 and steps[k - 1][:2] == ("Open", r):
+                drop.add(k - 1)
+            if k + 1 < len(steps) and steps[k + 1][:2] == ("Close", r):
+                drop.add(k + 1)
+    return [s for k, s in enumerate(steps) if k not in drop]
+
+
+def _normalised(steps: Sequence[Triple], how: tuple[str, ...]) -> list[tuple[str | None, ...]]:
+    out = list(steps)
+    if "knife_rest" in how:
+        out = _without_knife_rests(out)
+    if "open_close" in how:
+        out = [s for s in out if s[0] not in ("Open", "Close")]
+    if "names" in how:
+        return [(s[0],) for s in out]
+    return [tuple(s) for s in out]
+
+
+def difference(pred: Sequence[Triple] | None, expert: Sequence[Triple]) -> tuple[str, ...]:
+    """What an exact miss comes down to (see the module notes): ``()`` for an exact match, the
+    smallest combination of :data:`DIFFERENCES` under which the plans agree, else
+    ``("other",)``."""
+    pred, expert = list(pred or []), list(expert)
+    if pred == expert:
+        return ()
+    if pred:
+        for k in range(1, len(DIFFERENCES) + 1):
+            for how in combinations(DIFFERENCES, k):
+                if _normalised(pred, how) == _normalised(expert, how):
+                    return how
+    return ("other",)
+
+
+def substitutions(pred: Sequence[Triple], expert: Sequence[Triple]) -> list[tuple[str, str]]:
+    """For a ``names``-only miss, the (predicted, expert) name pairs that differ, in order."""
+    out: list[tuple[str, str]] = []
+    for p, e in zip(pred, expert, strict=False):
+        for a, b in ((p[1], e[1]), (p[2], e[2])):
+            if a != b and (str(a), str(b)) not in out:
+                out.append((str(a), str(b)))
+    return out

@@ -9,6 +9,7 @@ results are gathered in record order, so the report is the same whatever the wor
 from __future__ import annotations
 
 import time
+from collections import Counter
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
@@ -19,7 +20,14 @@ from workbench.core.events import LLMResponse
 from workbench.core.types import Subgoal, Vocabulary
 from workbench.evals.alfred import TASK_TYPES, AlfredRecord, alfred_vocabulary
 from workbench.evals.fewshot import ExampleRetriever, FewShotConfig, check_fewshot
-from workbench.evals.metrics import as_triples, error_categories, exact_match, relaxed_match
+from workbench.evals.metrics import (
+    as_triples,
+    difference,
+    error_categories,
+    exact_match,
+    relaxed_match,
+    substitutions,
+)
 from workbench.llm.pricing import sum_costs
 from workbench.planner.loop import ExamplesProvider, SocraticLoop, StepView
 from workbench.planner.variants import VARIANTS
@@ -113,6 +121,7 @@ def evaluate_record(
         "exact": pred is not None and exact_match(pred, expert),
         "relaxed": pred is not None and relaxed_match(pred, expert, record.instruction),
         "errors": error_categories(pred, expert, set(vocab.object_types)),
+        "difference": list(difference(pred, expert)),
         "error": error,
         "llm_calls": len(responses),
         "tokens": sum(r.prompt_tokens + r.completion_tokens for r in responses),
@@ -178,6 +187,18 @@ def build_report(
     for r in results:
         for c in r["errors"]:
             errors[c] = errors.get(c, 0) + 1
+    differences: dict[str, dict[str, int]] = {}
+    subs: Counter[tuple[str, str]] = Counter()
+    for t in order:
+        kinds: Counter[str] = Counter()
+        for r in results:
+            if r["task_type"] != t or r["exact"]:
+                continue
+            diff = r.get("difference") or difference(r["predicted"], r["expert"])
+            kinds["+".join(diff)] += 1
+            if list(diff) == ["names"]:
+                subs.update(substitutions(as_triples(r["predicted"]), as_triples(r["expert"])))
+        differences[t] = dict(kinds.most_common())
     return {
         "kind": "plans",
         "variant": cfg.variant,
@@ -192,6 +213,10 @@ def build_report(
         "relaxed_acc": _acc(results, "relaxed"),
         "by_task_type": by_type,
         "errors": dict(sorted(errors.items())),
+        "differences": {
+            "by_task_type": differences,
+            "substitutions": [[p, e, n] for (p, e), n in subs.most_common(12)],
+        },
         "llm_calls": sum(r["llm_calls"] for r in results),
         "tokens": sum(r["tokens"] for r in results),
         "cost_usd": sum_costs(r.get("cost_usd") for r in results),

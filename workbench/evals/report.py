@@ -48,6 +48,7 @@ def markdown(report: dict[str, Any]) -> str:
             lines += ["| error category | episodes |", "|---|---:|"]
             lines += [f"| {k} | {v} |" for k, v in report["errors"].items()]
             lines.append("")
+        lines += _differences(report)
     elif kind == "suite":
         lines += [
             f"# Closed-loop suite `{report['suite']}` — variant `{report['variant']}`, inject rate {report.get('inject_rate', 0)}",
@@ -72,6 +73,46 @@ def markdown(report: dict[str, Any]) -> str:
     else:
         lines.append("```json\n" + json.dumps(summary(report), indent=2) + "\n```")
     return "\n".join(lines)
+
+
+_DIFF_COLUMNS = (
+    ("knife_rest", "knife rest only"),
+    ("open_close", "Open/Close only"),
+    ("names", "names only"),
+)
+
+
+def _differences(report: dict[str, Any]) -> list[str]:
+    """The exact misses by what they come down to (``metrics.difference``)."""
+    diffs = report.get("differences")
+    if not diffs or not any(diffs.get("by_task_type", {}).values()):
+        return []
+    lines = [
+        "What the exact misses come down to (the plans agree once the named difference is "
+        "ignored; see `workbench/evals/metrics.py`):",
+        "",
+        "| Task type | misses | "
+        + " | ".join(h for _, h in _DIFF_COLUMNS)
+        + " | combinations of these | other |",
+        "|---|---:|" + "---:|" * (len(_DIFF_COLUMNS) + 2),
+    ]
+    for t, kinds in diffs["by_task_type"].items():
+        single = [kinds.get(k, 0) for k, _ in _DIFF_COLUMNS]
+        other = kinds.get("other", 0)
+        combos = sum(kinds.values()) - sum(single) - other
+        lines.append(
+            f"| {t} | {sum(kinds.values())} | "
+            + " | ".join(str(n) for n in single)
+            + f" | {combos} | {other} |"
+        )
+    if diffs.get("substitutions"):
+        lines += [
+            "",
+            "Most common name substitutions in names-only misses (predicted → expert): "
+            + ", ".join(f"{p} → {e} ({n})" for p, e, n in diffs["substitutions"])
+            + ".",
+        ]
+    return [*lines, ""]
 
 
 def chart(report: dict[str, Any], path: Path) -> None:
