@@ -410,6 +410,61 @@ def test_a_container_moved_first_is_in_the_self_qa() -> None:
     assert not read_qa(edited, instruction, VOCAB).container_first
 
 
+def test_objects_named_beside_the_target_go_there_as_well(reasoner: OfflineReasoner) -> None:
+    instruction = "Rinse the fork and the spoon, then put them in the drawer"
+    a = interpret(instruction, VOCAB)
+    assert (a.task_type, a.target, a.also, a.parent_target) == (
+        "Clean",
+        "Fork",
+        ("Spoon",),
+        "Drawer",
+    )
+    qa = write_std(a, VOCAB)
+    assert "pick up the Spoon, rinse it the same way and put it in the Drawer as well" in qa
+    assert read_qa(qa, instruction, VOCAB).also == ("Spoon",)
+    plan = [str(s) for s in plan_for(reasoner, instruction)]
+    assert plan[8:] == [
+        "Pickup(Spoon)",
+        "Put(Spoon, SinkBasin)",
+        "ToggleOn(Faucet)",
+        "ToggleOff(Faucet)",
+        "Pickup(Spoon)",
+        "Open(Drawer)",
+        "Put(Spoon, Drawer)",
+        "Close(Drawer)",
+    ]
+    three = interpret("Throw the egg, the apple and the bread in the trash", VOCAB)
+    assert three.also == ("Apple", "Bread")
+    # "the mug" again is the same mug, not a second one; a knife is the slicing tool
+    assert interpret("Pick up the mug, then put the mug in the sink", VOCAB).task_type == "Pick"
+    cut = interpret("Take the knife, cut the bread, and leave the knife in the sink", VOCAB)
+    assert (cut.task_type, cut.target, cut.also) == ("Pick", "BreadSliced", ())
+
+
+def test_feedback_does_not_clear_out_what_the_instruction_puts_there(
+    reasoner: OfflineReasoner,
+) -> None:
+    dets = [
+        Detection(type="GarbageCan", instance="GarbageCan_1", bbox=(0, 0, 40, 40), pixels=900),
+        Detection(type="Apple", instance="Apple_1", bbox=(10, 10, 20, 20), pixels=80),
+        det("Bread", held=True),
+        det("CounterTop"),
+    ]
+
+    def feedback(instruction: str) -> str:
+        common = {"instruction": instruction, "subgoal": "Put(Bread, GarbageCan)", "held": "Bread"}
+        v = reasoner.generate(request("validity", images=[dets], **common)).text
+        return reasoner.generate(
+            request("feedback", images=[dets], validity=v, actions=ACTIONS, **common)
+        ).text
+
+    full = feedback("Throw the egg, the apple and the bread in the trash")
+    assert "The GarbageCan is full" in full
+    assert "Replace Put(Bread, GarbageCan) with Put(Bread, CounterTop)." in full
+    clear = feedback("Throw the bread in the trash")
+    assert "Clear the Apple out of the GarbageCan first." in clear
+
+
 def test_cot_and_no_std_variants(reasoner: OfflineReasoner) -> None:
     common = {
         "instruction": "Place a cooked potato slice in the sink",

@@ -173,3 +173,17 @@ def test_expert_episode_succeeds(world: KitchenWorld, goal: Goal, seed: int) -> 
     rep, ex = run_task(world, goal)
     assert rep.success, (rep.conditions, [str(o.subgoal) for o in ex.log])
     assert all(o.reason is None for o in ex.log if o.success)
+
+
+def test_a_typed_instruction_naming_several_objects_has_a_condition_for_each(
+    w: KitchenWorld,
+) -> None:
+    from workbench.session.goals import goal_for_instruction
+
+    goal = goal_for_instruction(
+        "Rinse the fork and the spoon, then put them in the drawer", w.vocabulary()
+    )
+    assert goal is not None
+    assert (goal.task_type, goal.object_target, goal.parent_target) == ("Clean", "Fork", "Drawer")
+    assert goal.conditions == [{"object": "Spoon", "parent": "Drawer", "state": "clean"}]
+    assert w.evaluate(goal).total == 4

@@ -30,8 +30,15 @@ def goal_for_instruction(instruction: str, vocab: Vocabulary) -> Goal | None:
     obj = analysis.object_target
     if obj not in present and obj.removesuffix("Sliced") not in present:
         return None
+    state = {"Heat": "hot", "Cool": "cold", "Clean": "clean"}.get(task_type)
+    also = [
+        {"object": o, "parent": parent, **({"state": state} if state else {})}
+        for o in getattr(analysis, "also", ())
+        if o in present
+    ]
     return Goal(
         task_type=task_type,
+        conditions=also,
         object_target=obj.removesuffix("Sliced"),
         parent_target=parent,
         mrecep_target=getattr(analysis, "mrecep_target", "") or "",

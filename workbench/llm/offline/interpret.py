@@ -65,6 +65,9 @@ class TaskAnalysis:
     source: str = ""
     """A closed container the instruction says the (whole, unsliced) target is taken out of;
     the plan opens it before the pickup and closes it after."""
+    also: tuple[str, ...] = ()
+    """Other objects of different types named beside the target ("the salt shaker *and the
+    pepper shaker*"): each gets the same treatment and goes to the same place."""
     container_first: bool = False
     """Stack: the container is moved to its place before the object goes in ("take a plate to
     the table and put the keys on it")."""
@@ -362,7 +365,34 @@ class _Interpreter(Reading):
             knife=self.knife_type() if sliced else "",
             knife_place=self.knife_place() if sliced else "",
             source="" if sliced else self.source(target),
+            also=() if sliced or target is None else self._also(target, ttype),
         )
+
+    def _also(self, target: Mention, ttype: str) -> tuple[str, ...]:
+        """Objects of other types coordinated with the target in its clause ("put the salt
+        shaker and the pepper shaker in the cabinet", "rinse a fork, a spoon and a ladle")."""
+        allowed = {"Heat": af.HEATABLE, "Cool": af.COOLABLE, "Clean": af.CLEANABLE}.get(ttype)
+        out: list[str] = []
+        prev = target
+        for m in self.mentions[self.mentions.index(target) + 1 :]:
+            between = self.tokens[prev.end : m.start - len(m.modifiers)]
+            joined = "and" in between or "," in between
+            if (
+                m.prep is not None
+                or not joined
+                or any(w not in ("and", ",", *lx.DETERMINERS) for w in between)
+                or not self.is_object(m)
+                or m.type not in af.PICKUPABLE
+            ):
+                break
+            if allowed is not None and m.type not in allowed:
+                break
+            if m.type != target.type and m.type not in out and m.type not in af.KNIVES:
+                out.append(m.type)
+            prev = m
+        if out:
+            self.cues.append(f"{', '.join(out)} named beside the {target.phrase} → them as well")
+        return tuple(out)
 
     def _pushed(self) -> TaskAnalysis:
         target = self.target(slicing=False)
@@ -400,7 +430,7 @@ class _Interpreter(Reading):
                     return f"'{' '.join(before[k - 1 :])} {m.phrase}' → two of them"
         bare = [m for m in objs if m.prep is None]
         for k, m in enumerate(bare):
-            if any(o.type == m.type for o in bare[k + 1 :]):
+            if any(o.type == m.type and self._indefinite(o) for o in bare[k + 1 :]):
                 return f"'{m.phrase}' is named twice → two of them"
         for j, w in self.has_word(_TWO_WORDS):
             if w != "all" or toks[j + 1 : j + 2] == ["the"]:
@@ -411,6 +441,13 @@ class _Interpreter(Reading):
             if toks[j : j + 3] == ["one", "at", "a"]:
                 return "'one at a time' → two of them"
         return None
+
+    def _indefinite(self, m: Mention) -> bool:
+        """ "*a* pencil", "*another* fork": a new one; "*the* mug" again is the same mug."""
+        j = m.start - 1
+        while j >= 0 and (self.tokens[j] in m.modifiers or self.tokens[j] in ADJECTIVES):
+            j -= 1
+        return j >= 0 and self.tokens[j] in ("a", "an", "another", "second", "one", "more")
 
     # -- Stack ---------------------------------------------------------------------------------
     def _stack(self, slicing: bool) -> tuple[Mention, Mention, str] | None:

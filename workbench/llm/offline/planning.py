@@ -170,12 +170,7 @@ def build_plan(
     if a.task_type == "Examine":
         action = "ToggleOff" if a.lamp_off else "ToggleOn"
         return [*steps, Subgoal(action=action, object=a.toggle_target or g.best(*af.LAMPS))]
-    if a.task_type == "Heat":
-        steps += heat(obj, g)
-    elif a.task_type == "Cool":
-        steps += cool(obj, g)
-    elif a.task_type == "Clean":
-        steps += clean(obj, g)
+    steps += change_state(a.task_type, obj, g)
     dest = a.parent_target or g.best("CounterTop", "DiningTable", "Desk", "Shelf")
     if a.task_type == "Stack" and a.mrecep_target:
         m = a.mrecep_target
@@ -188,4 +183,12 @@ def build_plan(
     steps += put(obj, dest)
     if a.task_type == "Pick Two":
         steps += [*take(obj, a.source), *put(obj, dest)]
+    for other in a.also:
+        steps += [*take(other), *change_state(a.task_type, other, g), *put(other, dest)]
     return steps
+
+
+def change_state(task_type: str, obj: str, g: Grounder) -> list[Subgoal]:
+    """The appliance routine a Heat, Cool or Clean task applies to the held ``obj``."""
+    routine = {"Heat": heat, "Cool": cool, "Clean": clean}.get(task_type)
+    return routine(obj, g) if routine else []

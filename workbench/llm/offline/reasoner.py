@@ -231,7 +231,7 @@ class OfflineReasoner(ChatModel):
             str(request.inputs.get("subgoal", "")), str(request.inputs.get("held", "")), dets
         )
         knives = [d.type for d in dets if d.type in af.KNIVES and not d.attributes.get("held")]
-        return feedback_text(seen, knives)
+        return feedback_text(seen, knives, _meant_for(request, seen.target, dets))
 
     def _replan(self, request: ChatRequest) -> str:
         inp = request.inputs
@@ -278,3 +278,15 @@ def _plan_answer(steps: list) -> str:
 def _check(cancel: threading.Event | None) -> None:
     if cancel is not None and cancel.is_set():
         raise CancelledError("the offline reasoner was cancelled")
+
+
+def _meant_for(request: ChatRequest, receptacle: str, dets: list[Detection]) -> frozenset[str]:
+    """The object types the instruction wants in ``receptacle`` (read from the instruction)."""
+    instruction = str(request.inputs.get("instruction", ""))
+    if not instruction or not receptacle:
+        return frozenset()
+    types = sorted(set(af.ALFRED_TYPES) | {d.type for d in dets})
+    a = interpret(instruction, types)
+    if a.parent_target != receptacle:
+        return frozenset()
+    return frozenset({a.target, *a.also})

@@ -112,6 +112,13 @@ def _steps(a: TaskAnalysis, g: Grounder, habit: str) -> list[str]:
         out.append(f"{second} and put it {prep(r)} the {r} as well")
     else:
         out.append(f"put the {t} {prep(r)} the {r}")
+    for other in a.also:
+        how = (
+            f"{_STATE_VERB[a.task_type][0]} it the same way and "
+            if a.task_type in _STATE_VERB
+            else ""
+        )
+        out.append(f"pick up the {other}, {how}put it {prep(r)} the {r} as well")
     return out
 
 
@@ -148,6 +155,7 @@ def _gerunds(a: TaskAnalysis) -> list[str]:
         ]
     else:
         out.append(f"placing the {t} {prep(a.parent_target)} the {a.parent_target}")
+    out += [f"placing the {o} there as well" for o in a.also]
     return out
 
 
@@ -391,6 +399,15 @@ def read_qa(qa: str, instruction: str, object_types: list[str] | tuple[str, ...]
             changes["mrecep_target"] = mrecep
     else:
         changes["mrecep_target"] = ""
+    also = []
+    for m in re.finditer(
+        rf"\bpick up the {_WORDS}, (?:[a-z]+ it the same way and )?put it (?:in|on|at|inside) the [A-Za-z]+ as well\b",
+        text,
+    ):
+        name = _name(g, m.group(1))
+        if name and name not in also:
+            also.append(name)
+    changes["also"] = tuple(also)
     source = _first(text, [rf"\bthe {_WORDS} holds the\b"], g)
     changes["source"] = source if source in af.OPENABLE else ""
     knife = re.search(r"\b(ButterKnife|Knife)\b", text)

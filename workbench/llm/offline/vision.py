@@ -370,8 +370,13 @@ def validity_text(seen: Seen) -> str:
     )
 
 
-def feedback_text(seen: Seen, knives_visible: list[str]) -> str:
-    """VSR feedback as numbered Q/A, the second answer made of canonical edits."""
+def feedback_text(
+    seen: Seen, knives_visible: list[str], meant_there: frozenset[str] = frozenset()
+) -> str:
+    """VSR feedback as numbered Q/A, the second answer made of canonical edits.
+
+    ``meant_there``: the types the instruction wants in the failed Put's receptacle; an
+    occupant among them is not cleared out (the receptacle is full), the object is set down."""
     sg = seen.subgoal
     if sg is None:
         return (
@@ -446,6 +451,10 @@ def feedback_text(seen: Seen, knives_visible: list[str]) -> str:
     elif p == "not_visible":
         what = f"No {seen.target} is visible from here, and nothing in view hides one."
         todo = f"Retry {s}. Another {seen.target} may be elsewhere in the room."
+    elif seen.occupant and seen.occupant in meant_there:
+        x = seen.occupant
+        what = f"The {seen.target} is full: the {x} that the instruction puts there leaves no room for the {o}."
+        todo = f"Replace {s} with Put({o}, {set_down}). The {o} cannot join the {x}, so it is set down nearby."
     elif seen.occupant:
         x = seen.occupant
         what = f"The {seen.target} looks ready, but the {x} in it may leave no room for the {o}."
