@@ -55,6 +55,12 @@ def plan(app: WorkbenchApp, text: str = INSTRUCTION) -> None:
     app.wait_idle()
 
 
+def test_the_goal_header_lists_every_object_named(app: WorkbenchApp) -> None:
+    plan(app, "Put the salt shaker and the pepper shaker in the cabinet")
+    header = app.reasoning.header.content
+    assert "Pick SaltShaker → Cabinet; PepperShaker in/on Cabinet" in header, header
+
+
 def test_plan_then_run_succeeds(app: WorkbenchApp) -> None:
     assert status(app) == "idle"
     plan(app)

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from workbench.sim.goals import TASK_TYPES as ALFRED_TASK_TYPES
 from workbench.ui.camera import thumbnail
 from workbench.ui.text import STATUS_ICONS, code, escape, line_markdown, shorten, yes_no
 
@@ -35,7 +36,8 @@ def condition_text(c: dict[str, Any]) -> str:
     """One explicit goal condition in words: ``RedBlock in/on RedBox``, ``Ball against Drawer``."""
     obj = str(c.get("object", "?"))
     if c.get("parent"):
-        return f"{obj} in/on {c['parent']}"
+        state = f" ({c['state']})" if c.get("state") else ""
+        return f"{obj}{state} in/on {c['parent']}"
     if c.get("near"):
         return f"{obj} against {c['near']}"
     if c.get("state"):
@@ -272,9 +274,9 @@ class ReasoningPanel:
 
     def _on_goal(self, e: Any) -> None:
         g = e.goal
-        if g.get("conditions"):
-            text = "; ".join(condition_text(c) for c in g["conditions"])
-            self._goal = f"**Goal ({escape(e.source)}):** {escape(text)}"
+        extra = "; ".join(condition_text(c) for c in g.get("conditions") or [])
+        if extra and g.get("task_type") not in ALFRED_TASK_TYPES:
+            self._goal = f"**Goal ({escape(e.source)}):** {escape(extra)}"
             self._render_header()
             return
         bits = [
@@ -287,7 +289,8 @@ class ReasoningPanel:
             bits.append(f"→ {g['parent_target']}")
         if g.get("toggle_target"):
             bits.append(f"under {g['toggle_target']}")
-        self._goal = f"**Goal ({escape(e.source)}):** {escape(' '.join(b for b in bits if b))}"
+        text = " ".join(b for b in bits if b) + (f"; {extra}" if extra else "")
+        self._goal = f"**Goal ({escape(e.source)}):** {escape(text)}"
         self._render_header()
 
     def _on_llm_request(self, e: Any) -> None:
