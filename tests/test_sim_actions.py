@@ -270,6 +270,16 @@ def test_pick_two_picks_a_second_instance_across_a_container_opened_between(
     ok(w, "Close", "Fridge")
 
 
+def test_pick_two_opens_the_drawer_the_first_one_went_into(w: KitchenWorld) -> None:
+    ok(w, "Pickup", "Spoon")
+    first = ok(w, "Open", "Drawer").instance
+    ok(w, "Put", "Spoon", "Drawer")
+    ok(w, "Close", "Drawer")
+    ok(w, "Pickup", "Spoon")
+    assert ok(w, "Open", "Drawer").instance == first
+    assert ok(w, "Put", "Spoon", "Drawer").instance == first
+
+
 def test_close_acts_on_the_open_instance(w: KitchenWorld) -> None:
     first = ok(w, "Open", "Cabinet").instance
     by_first = w.state.agent

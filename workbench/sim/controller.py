@@ -10,7 +10,8 @@ Each subgoal ``(action, object[, receptacle])`` runs in three phases:
    twice fetches two spoons, even with a container opened in between; right after putting
    something into a mug, that mug; right after opening a container, one inside it); for a Put,
    an open, accepting, roomy receptacle instance — the one this type went into before, if any —
-   nearest to the agent; for Open/Toggle the nearest instance, for Close the nearest open one.
+   nearest to the agent; for Open/Toggle the nearest instance (an Open while holding something
+   of a kind put into one before: that one), for Close the nearest open one.
    The agent walks the free floor to a standing pose facing the target (see
    :mod:`workbench.sim.navigation`) and the head camera looks at it.
 3. *State checks and the action*: hands full / nothing held / wrong object held / no knife,
@@ -274,11 +275,16 @@ class Controller(SceneQueries):
         self, sg: Subgoal, on_motion, hooks, *, clear_of_door: bool
     ) -> tuple[str, Mover, Outcome | None]:
         """Walk to face the nearest instance of the subgoal's furniture type (Open, Close,
-        Toggle; a Close the nearest *open* one, if any is) and check it is at hand;
-        ``clear_of_door``: stand outside its door's sweep."""
+        Toggle; a Close the nearest *open* one, if any is; an Open, while holding something of a
+        kind put into one of them before, that one) and check it is at hand; ``clear_of_door``:
+        stand outside its door's sweep."""
         cands = self.furniture_of(sg.object)
         if sg.action == "Close":
             cands = [f for f in cands if self.state.furniture[f].open] or cands
+        held = self.state.held
+        before = self.state.put_into.get(self.state.objects[held].type) if held else None
+        if sg.action == "Open" and before in cands and not self.state.furniture[before].open:
+            cands = [before]  # the one the held object's kind went into before (Pick Two)
         inst = self.nearest(cands, lambda f: self.scene.furniture[f].interact_point)
         assert inst is not None
         fur = self.scene.furniture[inst]
