@@ -80,6 +80,9 @@ def test_unreachable_goal_exits_1(tmp_path) -> None:
     assert p.returncode == 1, p.stderr[-1500:]
     out = json.loads(p.stdout)
     assert out["success"] is False
+    assert out["stop_reason"].endswith(
+        "the planner made no plan: There is no laptop in this scene."
+    )
     assert (tmp_path / "s" / "transcript.md").is_file()
 
 

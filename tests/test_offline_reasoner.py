@@ -465,6 +465,26 @@ def test_feedback_does_not_clear_out_what_the_instruction_puts_there(
     assert "Clear the Apple out of the GarbageCan first." in clear
 
 
+@pytest.mark.parametrize("template", ["tp", "tp_nostd"])
+def test_a_plan_needing_what_the_scene_lacks_is_declined(
+    reasoner: OfflineReasoner, template: str
+) -> None:
+    objects = "Apple, Mug, Fridge, CounterTop, DiningTable, SinkBasin, Faucet"
+    common = {
+        "instruction": "Could you bring the remote control to the sofa?",
+        "actions": ACTIONS,
+        "objects": objects,
+        "rules": "",
+    }
+    qa = reasoner.generate(request("std", **common)).text
+    text = reasoner.generate(request(template, qa=qa, **common)).text
+    assert text == "I cannot make a plan: there is no remote control and no sofa in this scene."
+    assert parse_plan(text) == []
+    common["instruction"] = "Put the mug on the dining table"
+    qa = reasoner.generate(request("std", **common)).text
+    assert parse_plan(reasoner.generate(request(template, qa=qa, **common)).text)
+
+
 def test_cot_and_no_std_variants(reasoner: OfflineReasoner) -> None:
     common = {
         "instruction": "Place a cooked potato slice in the sink",

@@ -90,6 +90,11 @@ def test_hallucinated_object_is_a_warning_not_a_crash() -> None:
             "I can't plan this:\nthere is no purple block.",
             "made no plan: I can't plan this: there is no purple block.$",
         ),
+        (
+            "I cannot make a plan: there is no sofa in this scene.",
+            "the planner made no plan: There is no sofa in this scene.$",
+        ),
+        ("I cannot make a plan.", "the planner made no plan: I cannot make a plan.$"),
     ],
 )
 def test_no_plan_is_a_clear_error(text: str, message: str) -> None:

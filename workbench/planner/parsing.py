@@ -230,7 +230,10 @@ def parse_plan(
         first = next((ln.strip() for ln in text.splitlines() if ln.strip()), "")
         if _DECLINED.match(first):
             # The planner says why it will not plan: that reason is the message.
-            reason = " ".join(text.split())
+            joined = " ".join(text.split())
+            reason = _PLAN_REFUSAL.sub("", joined, count=1)
+            if reason != joined:
+                reason = reason[:1].upper() + reason[1:]
             raise PlanParseError(
                 "the planner made no plan: "
                 + (reason if len(reason) <= 240 else reason[:237] + "...")
@@ -244,6 +247,11 @@ def parse_plan(
 
 _DECLINED = re.compile(r"^\W*(i\s+)?(cannot|can't|can not|am unable|won't|will not)\b", re.I)
 """A reply that declines to plan ("I cannot make a plan. There is no purple block ...")."""
+_PLAN_REFUSAL = re.compile(
+    r"^\W*I\s+(?:cannot|can't|can not)\s+(?:make|write|give|produce)\s+(?:a\s+)?plan\s*[:.]\s*(?=\S)",
+    re.I,
+)
+"""The refusal itself, dropped from the message when a reason follows it."""
 _Q = re.compile(r"^\s*(?:[-*]\s*)?(?:Q(?:uestion)?\s*\d*|\d+\s*[.)]\s*Q)\s*[:.)]\s*(.*)$", re.I)
 _A = re.compile(r"^\s*(?:[-*]\s*)?A(?:nswer)?\s*\d*\s*[:.)]\s*(.*)$", re.I)
 

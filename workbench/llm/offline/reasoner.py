@@ -199,12 +199,14 @@ class OfflineReasoner(ChatModel):
         analysis = read_qa(
             str(request.inputs.get("qa", "") or ""), self._instruction(request), types
         )
-        return _plan_answer(build_plan(analysis, types, _actions(request.inputs), self.knife_habit))
+        steps = build_plan(analysis, types, _actions(request.inputs), self.knife_habit)
+        return _plan_answer(steps, analysis, types)
 
     def _tp_nostd(self, request: ChatRequest) -> str:
         types = object_types(request.inputs)
         analysis = interpret(self._instruction(request), types)
-        return _plan_answer(build_plan(analysis, types, _actions(request.inputs), self.knife_habit))
+        steps = build_plan(analysis, types, _actions(request.inputs), self.knife_habit)
+        return _plan_answer(steps, analysis, types)
 
     def _tp_fewshot(self, request: ChatRequest) -> str:
         """Imitate the first solved example of the same kind (objects substituted); with none,
@@ -215,7 +217,7 @@ class OfflineReasoner(ChatModel):
         steps = imitate(analysis, examples, types)
         if steps is None:
             steps = build_plan(analysis, types, _actions(request.inputs), self.knife_habit)
-        return _plan_answer(steps)
+        return _plan_answer(steps, analysis, types)
 
     def _validity(self, request: ChatRequest) -> str:
         seen = look(
@@ -267,12 +269,33 @@ def _actions(inputs: dict[str, Any]) -> list[str] | None:
     return acts or None
 
 
-def _plan_answer(steps: list) -> str:
+def _plan_answer(steps: list, analysis: Any = None, types: list[str] | None = None) -> str:
     if not steps:
         return (
             "I cannot make a plan: the instruction names no object of this scene that I can act on."
         )
+    missing = _not_in_scene(steps, analysis, types)
+    if missing:
+        return f"I cannot make a plan: there is no {' and no '.join(missing)} in this scene."
     return render_plan(steps)
+
+
+def _not_in_scene(steps: list, analysis: Any, types: list[str] | None) -> list[str]:
+    """The things the plan needs that the scene's object list lacks, in the instruction's words
+    ("remote control", "sofa")."""
+    if not types:
+        return []
+    have = set(types)
+    words = {m.type: m.phrase for m in getattr(analysis, "mentions", ())}
+    out: list[str] = []
+    for sg in steps:
+        for name in (sg.object, sg.receptacle):
+            if not name or name in have or name.removesuffix("Sliced") in have:
+                continue
+            word = words.get(name) or words.get(name.removesuffix("Sliced")) or name
+            if word not in out:
+                out.append(word)
+    return out
 
 
 def _check(cancel: threading.Event | None) -> None:

@@ -258,6 +258,20 @@ def write_std(
     else:
         extra = f"No: a single {t}, carried by hand"
     pairs.append(("Are two objects involved, or a container that carries the target?", extra + "."))
+    have = set(object_types)
+    words = {m.type: m.phrase for m in a.mentions}
+    lacking = [
+        words.get(x, x)
+        for x in (a.object_target, a.parent_target, a.mrecep_target, a.toggle_target, *a.also)
+        if x and x not in have
+    ]
+    if lacking:
+        pairs.append(
+            (
+                "Does the scene have everything the task needs?",
+                f"No: there is no {' and no '.join(dict.fromkeys(lacking))} in this scene's object list.",
+            )
+        )
     if a.cues:
         pairs.append(
             ("Which words of the instruction point to this reading?", "; ".join(a.cues) + ".")
