@@ -369,8 +369,9 @@ class _Interpreter(Reading):
         )
 
     def _also(self, target: Mention, ttype: str) -> tuple[str, ...]:
-        """Objects of other types coordinated with the target in its clause ("put the salt
-        shaker and the pepper shaker in the cabinet", "rinse a fork, a spoon and a ladle")."""
+        """Objects of other types listed right after the target, joined by "and" or commas ("put
+        the salt shaker and the pepper shaker in the cabinet", "rinse a fork, a spoon and a
+        ladle"); a state change keeps only those it can apply to, and knives are tools."""
         allowed = {"Heat": af.HEATABLE, "Cool": af.COOLABLE, "Clean": af.CLEANABLE}.get(ttype)
         out: list[str] = []
         prev = target
