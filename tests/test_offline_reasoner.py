@@ -465,6 +465,30 @@ def test_feedback_does_not_clear_out_what_the_instruction_puts_there(
     assert "Clear the Apple out of the GarbageCan first." in clear
 
 
+@pytest.mark.parametrize("template", ["tp", "tp_nostd", "cot"])
+def test_a_prohibition_is_not_a_task(reasoner: OfflineReasoner, template: str) -> None:
+    common = {
+        "instruction": "Please don't put the mug in the sink",
+        "actions": ACTIONS,
+        "objects": OBJECTS,
+        "rules": "",
+    }
+    a = interpret(common["instruction"], VOCAB)
+    assert a.declined and not a.object_target
+    if template == "cot":
+        text = reasoner.generate(request("cot", **common)).text
+        assert "asks the robot not to act" in text
+        return
+    qa = reasoner.generate(request("std", **common)).text
+    assert "A1: None: the instruction asks the robot not to act" in qa
+    text = reasoner.generate(request(template, qa=qa, **common)).text
+    assert text == (
+        "I cannot make a plan: the instruction asks the robot not to act "
+        '("Please don\'t put the mug in the sink"), so there is nothing to do.'
+    )
+    assert interpret("Stop the microwave", VOCAB).declined == ""
+
+
 @pytest.mark.parametrize("template", ["tp", "tp_nostd"])
 def test_a_plan_needing_what_the_scene_lacks_is_declined(
     reasoner: OfflineReasoner, template: str

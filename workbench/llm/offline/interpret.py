@@ -39,6 +39,9 @@ _PUSH_VERBS = lx.words("push pushing slide sliding shove nudge")
 _TWO_WORDS = lx.words("both two 2 pair another each all")
 _CUT_VERBS = lx.words("slice cut chop dice")
 _PACK_VERBS = lx.words("pack packs packing packed boxing boxed")
+_PROHIBITIONS = (("don", "t"), ("dont",), ("do", "not"), ("never",))
+"""Openings that forbid rather than ask ("don't put the mug in the sink"); the word before
+may be "please"."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,8 @@ class TaskAnalysis:
     also: tuple[str, ...] = ()
     """Other objects of different types named beside the target ("the salt shaker *and the
     pepper shaker*"): each gets the same treatment and goes to the same place."""
+    declined: str = ""
+    """Why there is nothing to plan, when the instruction itself says so ("don't ...")."""
     container_first: bool = False
     """Stack: the container is moved to its place before the object goes in ("take a plate to
     the table and put the keys on it")."""
@@ -102,7 +107,18 @@ def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> Ta
             guess is kept when the scene lacks a type, so the planner can flag it).
     """
     g = Grounder.of(tuple(object_types))
-    tokens, fixed = repair(_plain_conjunctions(tokenize(instruction)), g)
+    words = tokenize(instruction)
+    for lead in _PROHIBITIONS:
+        if words[: len(lead)] == list(lead) or words[1 : 1 + len(lead)] == list(lead):
+            said = " ".join(instruction.split())
+            return TaskAnalysis(
+                instruction=instruction,
+                task_type="Pick",
+                object_target="",
+                declined=f'the instruction asks the robot not to act ("{said}"), so there is nothing to do',
+                cues=(f"'{' '.join(lead)}' at the start → a prohibition, not a task",),
+            )
+    tokens, fixed = repair(_plain_conjunctions(words), g)
     reading = _Interpreter(instruction, tokens, find_mentions(tokens, g, fixed), g)
     reading.cues += [f"read '{orig}' as '{tokens[i]}'" for i, orig in sorted(fixed.items())]
     return reading.analyse()

@@ -271,6 +271,8 @@ def _actions(inputs: dict[str, Any]) -> list[str] | None:
 
 def _plan_answer(steps: list, analysis: Any = None, types: list[str] | None = None) -> str:
     if not steps:
+        if getattr(analysis, "declined", ""):
+            return f"I cannot make a plan: {analysis.declined}."
         return (
             "I cannot make a plan: the instruction names no object of this scene that I can act on."
         )

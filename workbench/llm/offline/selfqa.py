@@ -164,6 +164,12 @@ def write_std(
 ) -> str:
     """Numbered self-QA about ``a``: sub-tasks, order, target and state, tools, place, extras."""
     g = Grounder.of(tuple(object_types))
+    if a.declined:
+        return (
+            "Q1: What are the sub-tasks of the instruction?\n"
+            f"A1: None: {a.declined}.\n"
+            "Q2: Which object is the target?\nA2: None; the robot should leave things as they are."
+        )
     if not a.object_target:
         return (
             "Q1: What are the sub-tasks of the instruction?\n"
@@ -284,6 +290,8 @@ def write_cot(
 ) -> str:
     """The same reasoning as a zero-shot chain of thought (no question-answer form)."""
     g = Grounder.of(tuple(object_types))
+    if a.declined:
+        return f"Let's think step by step. {a.declined[:1].upper() + a.declined[1:]}."
     if not a.object_target:
         return "Let's think step by step. The instruction names no object I can find in this scene, so I cannot decompose it."
     steps = _steps(a, g, knife_habit)
