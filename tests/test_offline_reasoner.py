@@ -18,6 +18,7 @@ from workbench.llm.offline import (
     interpret,
     parse_plan,
     read_qa,
+    write_cot,
     write_std,
 )
 from workbench.llm.offline.affordances import ALFRED_TYPES
@@ -391,7 +392,11 @@ def test_the_container_an_object_comes_from_is_in_the_self_qa() -> None:
     assert "The Cabinet holds the Cup, so it is opened before the pickup" in qa
     assert read_qa(qa, instruction, VOCAB).source == "Cabinet"
     edited = qa.replace("The Cabinet holds the Cup", "The Cabinet was mentioned with the Cup")
+    assert read_qa(edited, instruction, VOCAB).source == "Cabinet"  # the order answer says it too
+    edited = edited.replace("take the Cup out of the Cabinet: open it, pick up", "pick up")
     assert read_qa(edited, instruction, VOCAB).source == ""
+    cot = write_cot(a, VOCAB)
+    assert read_qa(cot, instruction, VOCAB).source == "Cabinet"
     # a sliced piece is cut where the whole lies; only a whole object is taken out
     assert interpret("Take the apple from the fridge and slice it", VOCAB).source == ""
 

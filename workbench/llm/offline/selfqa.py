@@ -430,7 +430,11 @@ def read_qa(qa: str, instruction: str, object_types: list[str] | tuple[str, ...]
         if name and name not in also:
             also.append(name)
     changes["also"] = tuple(also)
-    source = _first(text, [rf"\bthe {_WORDS} holds the\b"], g)
+    source = _first(
+        text,
+        [rf"\bthe {_WORDS} holds the\b", rf"\btake the [A-Za-z]+ out of the {_WORDS}: open it\b"],
+        g,
+    )
     changes["source"] = source if source in af.OPENABLE else ""
     knife = re.search(r"\b(ButterKnife|Knife)\b", text)
     if knife and changes.get("object_sliced", base.object_sliced):
