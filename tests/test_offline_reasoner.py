@@ -440,6 +440,7 @@ def test_objects_named_beside_the_target_go_there_as_well(reasoner: OfflineReaso
     ]
     three = interpret("Throw the egg, the apple and the bread in the trash", VOCAB)
     assert three.also == ("Apple", "Bread")
+    assert interpret("Put the fork and the knife in the drawer", VOCAB).also == ("Knife",)
     # "the mug" again is the same mug, not a second one; a knife is the slicing tool
     assert interpret("Pick up the mug, then put the mug in the sink", VOCAB).task_type == "Pick"
     cut = interpret("Take the knife, cut the bread, and leave the knife in the sink", VOCAB)

@@ -387,7 +387,7 @@ class _Interpreter(Reading):
     def _also(self, target: Mention, ttype: str) -> tuple[str, ...]:
         """Objects of other types listed right after the target, joined by "and" or commas ("put
         the salt shaker and the pepper shaker in the cabinet", "rinse a fork, a spoon and a
-        ladle"); a state change keeps only those it can apply to, and knives are tools."""
+        ladle"); a state change keeps only those it can apply to."""
         allowed = {"Heat": af.HEATABLE, "Cool": af.COOLABLE, "Clean": af.CLEANABLE}.get(ttype)
         out: list[str] = []
         prev = target
@@ -404,7 +404,7 @@ class _Interpreter(Reading):
                 break
             if allowed is not None and m.type not in allowed:
                 break
-            if m.type != target.type and m.type not in out and m.type not in af.KNIVES:
+            if m.type != target.type and m.type not in out:
                 out.append(m.type)
             prev = m
         if out:
