@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-from workbench.sim.goals import TASK_TYPES as ALFRED_TASK_TYPES
 from workbench.ui.camera import thumbnail
 from workbench.ui.text import STATUS_ICONS, code, escape, line_markdown, shorten, yes_no
 
@@ -275,7 +274,8 @@ class ReasoningPanel:
     def _on_goal(self, e: Any) -> None:
         g = e.goal
         extra = "; ".join(condition_text(c) for c in g.get("conditions") or [])
-        if extra and g.get("task_type") not in ALFRED_TASK_TYPES:
+        alfred = any(g.get(k) for k in ("parent_target", "mrecep_target", "toggle_target"))
+        if extra and not alfred:  # a goal of explicit conditions only (the tabletop's)
             self._goal = f"**Goal ({escape(e.source)}):** {escape(extra)}"
             self._render_header()
             return
