@@ -70,8 +70,9 @@ class WorldState:
     cleaned: set[str] = field(default_factory=set)
     armed: list[ArmedFailure] = field(default_factory=list)
     last_put: tuple[str, str] | None = None
-    """``(object type, receptacle id)`` of the latest Put, until another action intervenes: the
-    next Pickup of that type prefers a different instance (Pick Two)."""
+    """``(object type, receptacle id)`` of the latest Put, until another action intervenes
+    (opening or closing another container does not): the next Pickup of that type prefers a
+    different instance (Pick Two)."""
     just_opened: str | None = None
     """The container the latest action opened, until another action: a Pickup right after an
     Open takes an object from inside it ("open the fridge, take the apple")."""
