@@ -84,13 +84,15 @@ class Mover(FrameEmitter):
     # ------------------------------------------------------------------ carrying
 
     def carry_pose(self) -> tuple[np.ndarray, tuple[float, float, float, float]]:
-        """Where the held object sits: low and to the right in front of the head camera."""
+        """Where the held object sits: low and to the right in front of the head camera, a wide
+        one further aside so that it hides less of what the camera looks at."""
         held = self.state.held
         assert held is not None
         eye, fwd, right, up = camera_basis(self.scene, self.state)
         h = self.scene.objects[held].half
         dist = 0.34 + 1.2 * float(max(h[0], h[1]))
-        pos = eye + fwd * dist + right * 0.11 - up * (0.1 + 0.5 * float(h[2]))
+        side = 0.11 + 0.8 * float(max(h[0], h[1]))  # a wide object is carried further aside
+        pos = eye + fwd * dist + right * side - up * (0.1 + 0.5 * float(h[2]))
         return pos, quat_yaw(self.state.agent[2] + math.pi / 2)
 
     def carry(self, rels: list | None = None) -> None:
