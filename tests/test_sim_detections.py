@@ -101,3 +101,16 @@ def test_held_object_is_in_view(world: KitchenWorld) -> None:
         d = by_instance(world.observe()).get(out.instance)
         assert d is not None and d.attributes["held"] is True, typ
         world.execute(sg("Put", typ, "DiningTable"))
+
+
+def test_a_wide_held_object_leaves_the_receptacle_in_view(world: KitchenWorld) -> None:
+    """A pan carried to the sink does not hide the sponge lying in the basin."""
+    world.reset(3007)  # the sponge lies at the front of the basin, where the pan is carried
+    assert world.execute(sg("Pickup", "Pan")).success
+    out = world.execute(sg("Put", "Pan", "SinkBasin"))
+    seen = by_instance(world.observe())
+    if out.success:  # the sponge left room: the pan is in the basin beside it
+        assert world.state.objects["Pan_1"].parent == "SinkBasin_1"
+    else:
+        assert seen["Pan_1"].attributes["held"] is True
+    assert "DishSponge_1" in seen, "the sponge in the basin is visible"
