@@ -108,9 +108,7 @@ def test_a_wide_held_object_leaves_the_receptacle_in_view(world: KitchenWorld) -
     world.reset(3007)  # the sponge lies at the front of the basin, where the pan is carried
     assert world.execute(sg("Pickup", "Pan")).success
     out = world.execute(sg("Put", "Pan", "SinkBasin"))
+    assert not out.success, "the sponge leaves no room for the pan"
     seen = by_instance(world.observe())
-    if out.success:  # the sponge left room: the pan is in the basin beside it
-        assert world.state.objects["Pan_1"].parent == "SinkBasin_1"
-    else:
-        assert seen["Pan_1"].attributes["held"] is True
+    assert seen["Pan_1"].attributes["held"] is True
     assert "DishSponge_1" in seen, "the sponge in the basin is visible"
