@@ -15,6 +15,7 @@ def goal_for_instruction(instruction: str, vocab: Vocabulary) -> Goal | None:
     if "Push" in vocab.actions:
         return _tabletop_goal(instruction, vocab)
     from workbench.llm.offline import interpret
+    from workbench.llm.offline.affordances import STATE_AFTER
 
     try:
         analysis = interpret(instruction, vocab.object_types)
@@ -30,7 +31,7 @@ def goal_for_instruction(instruction: str, vocab: Vocabulary) -> Goal | None:
     obj = analysis.object_target
     if obj not in present and obj.removesuffix("Sliced") not in present:
         return None
-    state = {"Heat": "hot", "Cool": "cold", "Clean": "clean"}.get(task_type)
+    state = STATE_AFTER.get(task_type)
     also = [
         {"object": o, "parent": parent, **({"state": state} if state else {})}
         for o in getattr(analysis, "also", ())

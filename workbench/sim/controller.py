@@ -281,8 +281,7 @@ class Controller(SceneQueries):
         cands = self.furniture_of(sg.object)
         if sg.action == "Close":
             cands = [f for f in cands if self.state.furniture[f].open] or cands
-        held = self.state.held
-        before = self.state.put_into.get(self.state.objects[held].type) if held else None
+        before = self.went_into_before(self.state.held)
         if sg.action == "Open" and before in cands and not self.state.furniture[before].open:
             cands = [before]  # the one the held object's kind went into before (Pick Two)
         inst = self.nearest(cands, lambda f: self.scene.furniture[f].interact_point)

@@ -220,6 +220,10 @@ class SceneQueries:
         origin, _ = self.scene.region_frame(reg)
         return origin, reg.name
 
+    def went_into_before(self, held: str | None) -> str | None:
+        """The receptacle instance an object of ``held``'s type was last put into, if any."""
+        return self.state.put_into.get(self.state.objects[held].type) if held else None
+
     def select_receptacle(self, rtype: str, held: str | None) -> str | None:
         exclude = {held, *self.state.descendants(held)} if held else set()
         cands = [f for f in self.furniture_of(rtype)]
@@ -227,7 +231,7 @@ class SceneQueries:
         if not cands:
             return None
 
-        before = self.state.put_into.get(self.state.objects[held].type) if held else None
+        before = self.went_into_before(held)
 
         def key(r: str):
             is_obj = r in self.scene.objects

@@ -56,6 +56,10 @@ CLEANABLE: frozenset[str] = words(
     """Apple Bowl ButterKnife Cloth Cup DishSponge Egg Fork Kettle Knife Ladle Lettuce Mug Pan
     Plate Pot Potato SoapBar Spatula Spoon Tomato"""
 )
+CHANGEABLE: dict[str, frozenset[str]] = {"Heat": HEATABLE, "Cool": COOLABLE, "Clean": CLEANABLE}
+"""What each state-change task can be applied to."""
+STATE_AFTER: dict[str, str] = {"Heat": "hot", "Cool": "cold", "Clean": "clean"}
+"""The state each state-change task leaves its object in."""
 """What rinsing in the sink can clean."""
 
 LAMPS: tuple[str, ...] = ("DeskLamp", "FloorLamp")

@@ -12,6 +12,7 @@ any particular instruction.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 from workbench.llm.offline import affordances as af
@@ -87,6 +88,20 @@ class TaskAnalysis:
     """Every thing named in the instruction, grounded to the scene's types."""
     cues: tuple[str, ...] = field(default_factory=tuple)
     """Human-readable evidence for the reading (``'chilled' → cool it in the fridge``)."""
+
+    def lacking(self, names: Iterable[str | None], object_types: Iterable[str]) -> list[str]:
+        """Those of ``names`` (types) the scene's ``object_types`` lack, in the instruction's
+        words ("remote control"), once each; a piece counts as present with its whole."""
+        have = set(object_types)
+        words = {m.type: m.phrase for m in self.mentions}
+        out: list[str] = []
+        for name in names:
+            if not name or name in have or name.removesuffix("Sliced") in have:
+                continue
+            word = words.get(name) or words.get(name.removesuffix("Sliced")) or name
+            if word not in out:
+                out.append(word)
+        return out
 
     @property
     def target(self) -> str:
@@ -388,7 +403,7 @@ class _Interpreter(Reading):
         """Objects of other types listed right after the target, joined by "and" or commas ("put
         the salt shaker and the pepper shaker in the cabinet", "rinse a fork, a spoon and a
         ladle"); a state change keeps only those it can apply to."""
-        allowed = {"Heat": af.HEATABLE, "Cool": af.COOLABLE, "Clean": af.CLEANABLE}.get(ttype)
+        allowed = af.CHANGEABLE.get(ttype)
         out: list[str] = []
         prev = target
         for m in self.mentions[self.mentions.index(target) + 1 :]:

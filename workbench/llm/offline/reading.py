@@ -207,7 +207,7 @@ class Reading:
         may be a mug; only a mug goes in a coffee machine; a *bottle* to chill holds wine)."""
         if target is None:
             return ""
-        allowed = {"Heat": af.HEATABLE, "Cool": af.COOLABLE, "Clean": af.CLEANABLE}.get(ttype)
+        allowed = af.CHANGEABLE.get(ttype)
         cands = target.candidates
         for constraint in (allowed, af.SINGLE_PURPOSE.get(parent)):
             if constraint is None:

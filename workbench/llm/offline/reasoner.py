@@ -19,7 +19,7 @@ from workbench.core.types import Detection
 from workbench.llm.offline import affordances as af
 from workbench.llm.offline.canonical import render_plan
 from workbench.llm.offline.fewshot import imitate, read_examples
-from workbench.llm.offline.interpret import interpret
+from workbench.llm.offline.interpret import TaskAnalysis, interpret
 from workbench.llm.offline.planning import KNIFE_HABITS, build_plan
 from workbench.llm.offline.replan import revise
 from workbench.llm.offline.selfqa import read_qa, write_cot, write_std
@@ -269,35 +269,17 @@ def _actions(inputs: dict[str, Any]) -> list[str] | None:
     return acts or None
 
 
-def _plan_answer(steps: list, analysis: Any = None, types: list[str] | None = None) -> str:
+def _plan_answer(steps: list, analysis: TaskAnalysis, types: list[str]) -> str:
     if not steps:
-        if getattr(analysis, "declined", ""):
+        if analysis.declined:
             return f"I cannot make a plan: {analysis.declined}."
         return (
             "I cannot make a plan: the instruction names no object of this scene that I can act on."
         )
-    missing = _not_in_scene(steps, analysis, types)
+    missing = analysis.lacking([n for sg in steps for n in (sg.object, sg.receptacle)], types)
     if missing:
         return f"I cannot make a plan: there is no {' and no '.join(missing)} in this scene."
     return render_plan(steps)
-
-
-def _not_in_scene(steps: list, analysis: Any, types: list[str] | None) -> list[str]:
-    """The things the plan needs that the scene's object list lacks, in the instruction's words
-    ("remote control", "sofa")."""
-    if not types:
-        return []
-    have = set(types)
-    words = {m.type: m.phrase for m in getattr(analysis, "mentions", ())}
-    out: list[str] = []
-    for sg in steps:
-        for name in (sg.object, sg.receptacle):
-            if not name or name in have or name.removesuffix("Sliced") in have:
-                continue
-            word = words.get(name) or words.get(name.removesuffix("Sliced")) or name
-            if word not in out:
-                out.append(word)
-    return out
 
 
 def _check(cancel: threading.Event | None) -> None:

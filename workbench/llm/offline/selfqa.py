@@ -31,7 +31,6 @@ _INSIDE = af.OPENABLE | {
     "Bathtub",
     "LaundryHamper",
 }
-_STATE_WORD = {"Heat": "hot", "Cool": "cold", "Clean": "clean"}
 _STATE_VERB = {
     "Heat": ("heat", "heating", "Microwave"),
     "Cool": ("cool", "cooling", "Fridge"),
@@ -195,7 +194,7 @@ def write_std(
         + ([f"finally {steps[-1]}"] if len(steps) > 1 else [])
     )
     pairs.append(("In which order must the sub-tasks happen?", _cap("; ".join(order)) + "."))
-    state = _STATE_WORD.get(a.task_type)
+    state = af.STATE_AFTER.get(a.task_type)
     what = f"The target is the {t}"
     if a.object_sliced:
         what += f", a slice of the {a.object_target}"
@@ -264,18 +263,15 @@ def write_std(
     else:
         extra = f"No: a single {t}, carried by hand"
     pairs.append(("Are two objects involved, or a container that carries the target?", extra + "."))
-    have = set(object_types)
-    words = {m.type: m.phrase for m in a.mentions}
-    lacking = [
-        words.get(x, x)
-        for x in (a.object_target, a.parent_target, a.mrecep_target, a.toggle_target, *a.also)
-        if x and x not in have
-    ]
+    lacking = a.lacking(
+        (a.object_target, a.parent_target, a.mrecep_target, a.toggle_target, *a.also),
+        object_types,
+    )
     if lacking:
         pairs.append(
             (
                 "Does the scene have everything the task needs?",
-                f"No: there is no {' and no '.join(dict.fromkeys(lacking))} in this scene's object list.",
+                f"No: there is no {' and no '.join(lacking)} in this scene's object list.",
             )
         )
     if a.cues:
