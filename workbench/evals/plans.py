@@ -194,7 +194,7 @@ def build_report(
         for r in results:
             if r["task_type"] != t or r["exact"]:
                 continue
-            diff = r.get("difference") or difference(r["predicted"], r["expert"])
+            diff = r["difference"]
             kinds["+".join(diff)] += 1
             if list(diff) == ["names"]:
                 subs.update(substitutions(as_triples(r["predicted"]), as_triples(r["expert"])))
