@@ -18,7 +18,7 @@ from _timing import timed
 
 from workbench.core.types import Subgoal
 from workbench.sim import load_world
-from workbench.sim.world import KitchenWorld
+from workbench.sim.household.world import KitchenWorld
 
 EPISODE = [
     ("Pickup", "Knife", None),

@@ -19,7 +19,7 @@ from _timing import timed
 
 from workbench.core.types import Subgoal
 from workbench.sim import load_world
-from workbench.sim.tabletop import TabletopWorld
+from workbench.sim.tabletop.world import TabletopWorld
 
 SCENE = "tabletop-ur5e-v1"
 TASK = [
@@ -43,7 +43,7 @@ def main() -> None:
     args = ap.parse_args()
     r = args.repeat
 
-    from workbench.sim.tabletop_robot import ur5e_urdf
+    from workbench.sim.tabletop.robot import ur5e_urdf
 
     t0 = time.perf_counter()
     ur5e_urdf()

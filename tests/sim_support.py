@@ -9,7 +9,7 @@ receptacle is closed, it opens it first and closes it afterwards.
 from __future__ import annotations
 
 from workbench.core.types import FailureReason, Goal, GoalReport, Outcome, Subgoal
-from workbench.sim.world import KitchenWorld
+from workbench.sim.household.world import KitchenWorld
 
 
 def sg(action: str, obj: str, rec: str | None = None) -> Subgoal:

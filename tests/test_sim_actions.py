@@ -7,8 +7,9 @@ import pytest
 from sim_support import Expert, sg
 
 from workbench.core.types import FailureReason as R
-from workbench.sim import load_world, rules
-from workbench.sim.world import KitchenWorld
+from workbench.sim import load_world
+from workbench.sim.household import rules
+from workbench.sim.household.world import KitchenWorld
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import pytest
 from sim_support import sg
 
 from workbench.sim import load_world
-from workbench.sim.world import KitchenWorld
+from workbench.sim.household.world import KitchenWorld
 
 
 @pytest.fixture(scope="module")

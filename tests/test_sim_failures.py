@@ -11,7 +11,7 @@ from workbench.core.errors import ConfigError
 from workbench.core.types import FailureReason as R
 from workbench.core.types import Outcome
 from workbench.sim import FAILURES, load_world
-from workbench.sim.world import KitchenWorld
+from workbench.sim.household.world import KitchenWorld
 
 
 @pytest.fixture(scope="module")
@@ -105,7 +105,7 @@ KITCHEN_KINDS = _kitchen_kinds()
 
 def test_every_registered_kind_has_a_scenario_and_a_docstring() -> None:
     assert sorted(SCENARIOS) == sorted(KITCHEN_KINDS)
-    for _, kind in FAILURES.items():
+    for _, _, kind in FAILURES.implementations():
         doc = type(kind).__doc__ or ""
         assert "Applies" in doc and len(doc) > 100
 

@@ -8,7 +8,7 @@ from sim_support import run_task, sg
 from workbench.core.errors import ConfigError
 from workbench.core.types import Goal
 from workbench.sim import load_world
-from workbench.sim.world import KitchenWorld
+from workbench.sim.household.world import KitchenWorld
 
 
 @pytest.fixture(scope="module")

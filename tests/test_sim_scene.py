@@ -8,8 +8,9 @@ import pytest
 import yaml
 
 from workbench.core.errors import ConfigError, SceneFileError
-from workbench.sim import SCENES, load_scene_file, load_world, rules, scenes_dir
-from workbench.sim.scene_schema import DEFAULT_MODELS
+from workbench.sim import SCENES, load_scene_file, load_world, scenes_dir
+from workbench.sim.household import rules
+from workbench.sim.household.schema import DEFAULT_MODELS
 
 SCENE_FILES = sorted(p for p in scenes_dir().glob("*.yaml"))
 
@@ -125,7 +126,7 @@ def test_broken_scene_names_the_field(
 def test_object_type_without_a_model_is_a_scene_error(tmp_path: Path, base_data: dict) -> None:
     base_data["objects"][0].update(type="Vase", candidates=["DiningTable_1"])
     path = _write(tmp_path, base_data)
-    from workbench.sim.world import KitchenWorld
+    from workbench.sim.household.world import KitchenWorld
 
     with pytest.raises(SceneFileError, match=r"objects\[0\]\.type.*no model for 'Vase'"):
         KitchenWorld(load_scene_file(path))

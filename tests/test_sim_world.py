@@ -12,8 +12,9 @@ from sim_support import sg
 from workbench.core.errors import ConfigError
 from workbench.core.types import HOUSEHOLD_ACTIONS
 from workbench.core.world import MotionFrame, World
-from workbench.sim import load_world, rules
-from workbench.sim.world import KitchenWorld
+from workbench.sim import load_world
+from workbench.sim.household import rules
+from workbench.sim.household.world import KitchenWorld
 
 
 @pytest.fixture(scope="module")

@@ -5,12 +5,12 @@ from __future__ import annotations
 import statistics
 
 import pytest
+from workbench.sim.tabletop.suite import seed_ok
 
 from workbench.core.types import Detection, Subgoal
 from workbench.evals.suites import suite_tasks
-from workbench.evals.tabletop_suite import seed_ok
 from workbench.llm.offline.canonical import parse_plan
-from workbench.llm.offline.tabletop import answer, handles, read_sequence
+from workbench.llm.offline.tabletop import answer, read_sequence
 from workbench.llm.offline.tabletop_language import goal_conditions, plan_ops, read_instruction
 
 SCENE = "tabletop-ur5e-v1"
@@ -139,13 +139,29 @@ def test_the_plan_follows_the_self_qa() -> None:
     assert read_sequence("no sequence here", TYPES) is None
 
 
-def test_the_kitchen_is_not_mistaken_for_the_tabletop() -> None:
-    kitchen = {"objects": "Apple, Fridge, Drawer, Plate", "actions": "Pickup, Put, Open, Close"}
-    assert not handles({**kitchen, "instruction": "Put an apple on the plate"}, [])
-    assert not handles({"subgoal": "Open(Drawer)", "held": "nothing"}, [])
-    red = Detection(type="RedBlock", instance="RedBlock_1", bbox=(0, 0, 2, 2), pixels=4)
-    assert handles({"subgoal": "Open(Drawer)", "held": "nothing"}, [red])
-    assert handles(INPUTS, [])
+def test_the_reasoner_reads_a_prompt_as_its_domain_reads() -> None:
+    from workbench.llm.offline import OfflineReasoner
+    from workbench.llm.protocol import ChatRequest, Message, TextPart
+
+    def ask(domain: str, inputs: dict) -> str:
+        msg = Message(role="user", content=[TextPart(text="plan")])
+        req = ChatRequest(
+            purpose="tp",
+            template="tp_nostd",
+            template_hash="x",
+            messages=[msg],
+            inputs=inputs,
+            domain=domain,
+        )
+        return OfflineReasoner().answer(req)
+
+    inputs = {**INPUTS, "instruction": "Put the red block in the red box."}
+    tabletop = parse_plan(ask("tabletop", inputs))
+    assert Subgoal(action="Put", object="RedBlock", receptacle="RedBox") in tabletop
+    kitchen = {"objects": "Apple, Fridge, Plate, CounterTop", "actions": "Pickup, Put, Open, Close"}
+    plan = parse_plan(ask("household", {**kitchen, "instruction": "Put an apple on the plate."}))
+    assert Subgoal(action="Put", object="Apple", receptacle="Plate") in plan
+    assert "reads household and tabletop scenes, not 'orbital'" in ask("orbital", inputs)
 
 
 def test_validity_and_feedback_read_the_frame() -> None:
@@ -195,7 +211,7 @@ def test_the_suite_has_60_long_tasks_and_expert_plans_the_planner_matches() -> N
 
 
 def test_the_suite_seeds_keep_their_promises(tabletop) -> None:
-    from workbench.evals.tabletop_suite import _TASKS
+    from workbench.sim.tabletop.suite import _TASKS
 
     tasks = suite_tasks(SCENE)
     for task, (_, _, _, steps) in zip(tasks, _TASKS, strict=True):

@@ -10,8 +10,8 @@ import pytest
 from workbench.core.types import TABLETOP_ACTIONS, Subgoal
 from workbench.core.types import FailureReason as R
 from workbench.sim import FAILURES, load_world
-from workbench.sim.tabletop import TabletopWorld
-from workbench.sim.tabletop_robot import ARM_JOINTS, FINGER_JOINTS, HOME, cache_root, ur5e_urdf
+from workbench.sim.tabletop.robot import ARM_JOINTS, FINGER_JOINTS, HOME, cache_root, ur5e_urdf
+from workbench.sim.tabletop.world import TabletopWorld
 
 SCENE = "tabletop-ur5e-v1"
 

@@ -209,6 +209,8 @@ class Vocabulary(_Model):
     pickupable_types: list[str] = Field(default_factory=list)
     rules: str = ""
     """The scene's rules in plain language, rendered into the prompts."""
+    kind: str = "household"
+    """The scene's kind (``household``, ``tabletop``): the kind of world the prompts describe."""
 
 
 class Goal(_Model):

@@ -4,7 +4,7 @@ SR is the fraction of episodes whose goal conditions all hold at the end; GC is 
 as ALFRED does (satisfied conditions over all episodes divided by all conditions). Episodes are
 independent and seeded (placements, injected failures), so the report is the same whatever the
 executor or worker count. Worker processes each build their own world once and reset it per task,
-or build a new one per task for worlds that ask for it (``fresh_per_episode``: the tabletop).
+or build a new one per task where the scene's kind asks for it (``fresh_per_episode``).
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
 from workbench.llm.pricing import sum_costs
+from workbench.sim import kind_of, load_world
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,6 @@ _WORKER: dict[str, Any] = {}
 
 def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
     from workbench.session.runner import ModelConfig, build_model
-    from workbench.sim import load_world
 
     key = f"world:{scene}"
     if key not in _WORKER:
@@ -65,8 +65,7 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
 
     env = _setup(cfg, task.scene)
     key = f"world:{task.scene}"
-    if getattr(env[key], "fresh_per_episode", False) and env.get("used:" + key):
-        from workbench.sim import load_world
+    if kind_of(task.scene).fresh_per_episode and env.get("used:" + key):
 
         env[key].close()
         env[key] = load_world(task.scene)

@@ -61,6 +61,10 @@ class ChatRequest(BaseModel):
     max_tokens: int | None = None
     vision: bool = False
     """True for calls that carry a frame (validity, feedback)."""
+    domain: str = "household"
+    """The kind of scene the prompt is about (``household``, ``tabletop``), as its rules describe
+    it: the offline reasoner reads the prompt with that domain's reading; other providers, which
+    read the rendered text, ignore it."""
 
 
 class Usage(BaseModel):

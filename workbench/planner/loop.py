@@ -180,6 +180,7 @@ class SocraticLoop:
             messages=[Message(role="user", content=content)],
             inputs=wanted,
             vision=view is not None,
+            domain=self.vocab.kind,
         )
         model = self.vision_model if view is not None else self.model
         self._call_id += 1

@@ -14,6 +14,7 @@ from typing import Any
 from workbench.core.errors import WorkbenchError
 from workbench.core.types import Detection
 from workbench.session.runner import ModelConfig
+from workbench.sim import FAILURES, SCENES, Viewable, kind_of
 
 MAX_SPEED = 10.0
 """At this speed (or above) there are no pauses between steps, chunks or motion frames."""
@@ -62,13 +63,13 @@ class SceneGeometry:
     """What the 3D view draws: the world's mesh parts and its door/drawer joints."""
 
     parts: list[Any]
-    """``workbench.sim.MeshPart``-like: instance, link, mesh, rgba, position, orientation, visible."""
+    """:class:`workbench.sim.MeshPart`: instance, link, mesh, rgba, position, orientation, visible."""
     joints: list[Any] = field(default_factory=list)
-    """``workbench.sim.JointInfo``-like: instance, name, kind, parent/child link, origin, axis."""
+    """:class:`workbench.sim.JointInfo`: instance, name, kind, parent/child link, origin, axis."""
     movable_types: set[str] = field(default_factory=set)
     """Types that can move (pickupable objects); the agent moves too. The rest is fixed."""
     robots: list[Any] = field(default_factory=list)
-    """``workbench.sim.tabletop_view.RobotView``-like: a robot drawn from its URDF (instance,
+    """:class:`workbench.sim.RobotView`: a robot drawn from its URDF (instance,
     urdf, position, orientation, joints), moved by ``joints[instance]`` of motion events."""
 
 
@@ -129,44 +130,33 @@ class LiveConfig:
     max_retries: int = 2
 
 
-def scene_geometry(world: Any) -> SceneGeometry | None:
-    """The world's mesh parts and joints, if it describes itself for viewers."""
-    meshes = getattr(world, "meshes", None)
-    if not callable(meshes):
-        return None
-    joints = getattr(world, "articulations", None)
-    robots = getattr(world, "robots", None)
-    movable = set(world.vocabulary().pickupable_types)
+def scene_geometry(world: Viewable) -> SceneGeometry:
+    """The world's mesh parts, joints and robots, for the 3D view."""
     return SceneGeometry(
-        list(meshes()),
-        list(joints()) if callable(joints) else [],
-        movable,
-        list(robots()) if callable(robots) else [],
+        list(world.meshes()),
+        list(world.articulations()),
+        set(world.vocabulary().pickupable_types),
+        list(world.robots()),
     )
 
 
-def wrist_frame(world: Any) -> Any:
-    """The wrist camera's frame, if the world has a wrist camera (else ``None``)."""
-    names = getattr(world, "camera_names", None)
-    if not callable(names) or "wrist" not in names():
+def wrist_frame(world: Viewable) -> Any:
+    """The frame of the scene kind's second camera (the tabletop's wrist), if it has one."""
+    cameras = kind_of(world.scene_id).cameras
+    if len(cameras) < 2:
         return None
-    return world.observe("wrist").rgb
+    return world.observe(cameras[1]).rgb
 
 
-def current_parts(world: Any) -> list[Any] | None:
-    """Every mesh part with its current pose, colour and visibility (``None`` if unavailable)."""
-    meshes = getattr(world, "meshes", None)
-    return list(meshes()) if callable(meshes) else None
+def current_parts(world: Viewable) -> list[Any]:
+    """Every mesh part with its current pose, colour and visibility."""
+    return list(world.meshes())
 
 
 def failure_kinds() -> list[str]:
     """The registered failure kinds, for the Inject dropdown."""
-    from workbench.sim import FAILURES
-
     return list(FAILURES.keys())
 
 
 def scene_ids() -> list[str]:
-    from workbench.sim import SCENES
-
     return list(SCENES.keys())

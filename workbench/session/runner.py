@@ -230,7 +230,7 @@ class EpisodeRunner:
         from workbench.sim import FAILURES
 
         for kind, _ in self.injections:
-            FAILURES.get(kind)
+            FAILURES.check(kind)
             if kind not in world.failure_kinds():
                 raise ConfigError(
                     f"failure kind {kind!r} does not apply to scene {world.scene_id!r} "
@@ -312,7 +312,7 @@ class EpisodeRunner:
         """Arm a failure during the episode (the browser's Inject button)."""
         from workbench.sim import FAILURES
 
-        FAILURES.get(kind)
+        FAILURES.check(kind)
         self.world.arm_failure(kind, at_step)
         self.log.emit(FailureArmed(failure_kind=kind, at_step=at_step))
 

@@ -1,7 +1,7 @@
 """What the kitchen and the tabletop scenes build the same way in their pybullet clients.
 
 A private ``DIRECT`` client with the shared physics settings, yaw quaternions, the link and joint
-indices of a URDF body generated from a :class:`~workbench.sim.furniture.FurnitureModel`, and the
+indices of a URDF body generated from a :class:`~workbench.sim.household.furniture.FurnitureModel`, and the
 lookup table from body ids to instance indices that turns a segmentation buffer into instances.
 """
 

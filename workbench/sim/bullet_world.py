@@ -18,7 +18,7 @@ from typing import Any
 from workbench.core.errors import ConfigError
 from workbench.core.types import InjectedFailure, Outcome, Subgoal
 from workbench.core.world import MotionCallback
-from workbench.sim.failures import FAILURES, rng_for
+from workbench.sim.failures import FAILURES, FailureKind, rng_for
 from workbench.sim.state import ArmedFailure
 
 
@@ -43,10 +43,13 @@ def _remove_state(client_ref: weakref.ref, state_id: int) -> None:
 class BulletWorld:
     """The scene-independent half of a world; a subclass builds ``scene`` and ``controller``.
 
-    A subclass says which failure kinds it implements (:meth:`_supports_failure`, and
-    :meth:`_failure_kind` for the kind itself: ``applies`` and ``hooks``) and what besides
-    pybullet's state a restore re-applies (:meth:`_restore`).
+    A subclass names its scene kind (:attr:`kind`: the failure kinds it implements are those
+    registered for that kind) and says what besides pybullet's state a restore re-applies
+    (:meth:`_restore`); it describes itself for viewers (:class:`~workbench.sim.viewer.Viewable`).
     """
+
+    kind: str = ""
+    """The scene kind's name (``household``, ``tabletop``)."""
 
     scene: Any
     """The built scene: its ``client`` is the world's pybullet client."""
@@ -81,6 +84,14 @@ class BulletWorld:
     def height(self) -> int:
         return self._height
 
+    def robots(self) -> list:
+        """The robots drawn from a URDF (none unless the kind has one)."""
+        return []
+
+    def camera_names(self) -> tuple[str, ...]:
+        """The cameras :meth:`observe` can render (the first is the planner's)."""
+        return ("ego",)
+
     def execute(self, subgoal: Subgoal, on_motion: MotionCallback | None = None) -> Outcome:
         """Run one subgoal: with the first armed failure kind due now that applies to it acting
         in it, if any (disarmed once it injected), else plainly."""
@@ -104,7 +115,12 @@ class BulletWorld:
         return outcome
 
     def _inject(
-        self, kind: Any, name: str, subgoal: Subgoal, on_motion: MotionCallback | None, step: int
+        self,
+        kind: FailureKind,
+        name: str,
+        subgoal: Subgoal,
+        on_motion: MotionCallback | None,
+        step: int,
     ) -> tuple[Outcome, InjectedFailure | None]:
         """Execute the subgoal with failure kind ``name`` acting through its hooks; what it
         injected (``None`` if it did not fire after all)."""
@@ -121,12 +137,14 @@ class BulletWorld:
                 return
 
     def _supports_failure(self, kind: str) -> bool:
-        """Whether this scene implements the registered kind ``kind`` (unknown kinds raise)."""
-        raise NotImplementedError
+        """Whether this world implements the failure kind ``kind`` (unknown kinds raise)."""
+        FAILURES.check(kind)
+        impls = FAILURES.of(self.kind)
+        return kind in impls and impls.get(kind).available(self)
 
-    def _failure_kind(self, name: str) -> Any:
-        """The registered kind ``name`` as this scene implements it."""
-        raise NotImplementedError
+    def _failure_kind(self, name: str) -> FailureKind:
+        """The failure kind ``name`` as this world's scene kind implements it."""
+        return FAILURES.of(self.kind).get(name)
 
     def arm_failure(self, kind: str, at_step: int | None = None) -> None:
         """Arm a registered failure kind that this scene implements."""
@@ -141,7 +159,7 @@ class BulletWorld:
 
     def failure_kinds(self) -> list[str]:
         """The registered failure kinds this scene supports."""
-        return [k for k in FAILURES.keys() if self._supports_failure(k)]
+        return [k for k in FAILURES.of(self.kind).keys() if self._supports_failure(k)]
 
     def snapshot(self) -> Snapshot:
         state_id = self.scene.client.saveState()

@@ -39,7 +39,7 @@ from typing import Any
 
 from workbench.core.errors import ConfigError
 from workbench.core.types import Goal, GoalReport
-from workbench.sim import rules
+from workbench.domain import ALFRED
 from workbench.sim.state import WorldState
 
 TASK_ALIASES = {
@@ -84,7 +84,7 @@ def _cond(desc: str, ok: bool) -> tuple[str, bool]:
 
 
 def _sliced_conditions(v: View, base: str, n: int) -> list[tuple[str, bool]]:
-    pieces = _objects(v, rules.SLICED_TYPES.get(base, base + "Sliced"))
+    pieces = _objects(v, ALFRED.piece_of(base))
     out = [_cond(f"a {base} has been sliced", len(pieces) >= 1)]
     if n == 2:
         out.append(_cond(f"two {base} pieces exist", len(pieces) >= 2))
@@ -121,10 +121,10 @@ def evaluate_goal(v: View, goal: Goal) -> GoalReport:
 def _task_conditions(v: View, goal: Goal, task: str) -> list[tuple[str, bool]]:
     base = goal.object_target
     sliced = goal.object_sliced
-    if rules.is_sliced_piece(base):
-        src, target = rules.source_of_sliced(base) or base, base
+    if ALFRED.is_sliced_piece(base):
+        src, target = ALFRED.source_of_sliced(base) or base, base
     else:
-        src, target = base, (rules.SLICED_TYPES.get(base, base + "Sliced") if sliced else base)
+        src, target = base, (ALFRED.piece_of(base) if sliced else base)
     st = v.state
     r = goal.parent_target
     out: list[tuple[str, bool]] = []
@@ -194,7 +194,7 @@ def _state_test(v: View, name: str) -> Callable[[str], bool]:
         "clean": lambda i: i in st.objects and not st.objects[i].dirty,
         "dirty": lambda i: i in st.objects and st.objects[i].dirty,
         "sliced": lambda i: (
-            i in st.objects and (rules.is_sliced_piece(st.objects[i].type) or st.objects[i].sliced)
+            i in st.objects and (ALFRED.is_sliced_piece(st.objects[i].type) or st.objects[i].sliced)
         ),
         "held": lambda i: i in st.objects and st.objects[i].held,
         "on": furn("on", True),

@@ -17,6 +17,7 @@ from typing import Any
 from workbench.core.errors import CancelledError
 from workbench.core.types import Detection
 from workbench.llm.offline import affordances as af
+from workbench.llm.offline import tabletop
 from workbench.llm.offline.canonical import render_plan
 from workbench.llm.offline.fewshot import imitate, read_examples
 from workbench.llm.offline.interpret import TaskAnalysis, interpret
@@ -158,10 +159,20 @@ class OfflineReasoner(ChatModel):
         return ["".join(tokens[i : i + n]) for i in range(0, len(tokens), n)]
 
     def answer(self, request: ChatRequest) -> str:
-        """The full answer text for ``request`` (no streaming)."""
-        tabletop = _tabletop_answer(request)
-        if tabletop is not None:
-            return tabletop
+        """The full answer text for ``request`` (no streaming), read as its domain reads."""
+        readings: dict[str, Callable[[ChatRequest], str]] = {
+            "household": self._household_answer,
+            "tabletop": _tabletop_answer,
+        }
+        reading = readings.get(request.domain)
+        if reading is None:
+            return (
+                f"I cannot answer this prompt: the offline reasoner reads "
+                f"{' and '.join(readings)} scenes, not {request.domain!r} ones."
+            )
+        return reading(request)
+
+    def _household_answer(self, request: ChatRequest) -> str:
         handler = self._answers.get(request.template)
         if handler is None:
             fallback = _PURPOSE_DEFAULT.get(request.purpose)
@@ -248,13 +259,9 @@ class OfflineReasoner(ChatModel):
         return render_plan(steps) if steps else "No steps remain: the task is complete."
 
 
-def _tabletop_answer(request: ChatRequest) -> str | None:
-    """The UR5e tabletop's answer (:mod:`workbench.llm.offline.tabletop`), if it is one."""
-    from workbench.llm.offline import tabletop
-
+def _tabletop_answer(request: ChatRequest) -> str:
+    """The UR5e tabletop's answer (:mod:`workbench.llm.offline.tabletop`)."""
     dets = detections(request)
-    if not tabletop.handles(request.inputs, dets):
-        return None
     name = request.template
     if name not in TEMPLATES:
         name = _PURPOSE_DEFAULT.get(request.purpose, "")

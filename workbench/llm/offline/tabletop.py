@@ -3,8 +3,8 @@
 The same prompt templates as in the household, answered from the same inputs a real model gets:
 the instruction and the scene's vocabulary for the Socratic Task Decomposer and the Task Planner,
 the failed subgoal, what the robot believes it holds and the frame's detections for the validity
-and feedback calls, the feedback text for re-planning. :func:`handles` tells a tabletop request
-from a household one by its vocabulary (the ``Push`` action, the colour-named types).
+and feedback calls, the feedback text for re-planning. The reasoner reads a request this way when
+its domain is the tabletop (:attr:`~workbench.llm.protocol.ChatRequest.domain`).
 
 The self-QA ends with the whole sequence in plain words ("open RedBox; move RedBlock into
 RedBox; ..."); the Task Planner reads its plan from that answer, so the plan follows the
@@ -18,7 +18,7 @@ import re
 from typing import Any
 
 from workbench.core.types import Detection, Subgoal
-from workbench.llm.offline.canonical import find_calls, parse_call, render_plan
+from workbench.llm.offline.canonical import find_calls, render_plan
 from workbench.llm.offline.replan import revise
 from workbench.llm.offline.tabletop_language import (
     COLOUR_ORDER,
@@ -32,34 +32,13 @@ from workbench.llm.offline.tabletop_vision import feedback_text, look
 from workbench.llm.offline.tabletop_words import OTHER_COLOURS
 from workbench.llm.offline.vision import validity_text
 
-TABLETOP_TYPES: frozenset[str] = frozenset(
-    {f"{c}{k}" for c in COLOUR_ORDER for k in ("Block", "Cup")}
-    | {f"{c}Box" for c in COLOUR_ORDER}
-    | {"Ball", "Plate", "Drawer", "Table"}
-)
-_COLOURED = frozenset(t for t in TABLETOP_TYPES if t.startswith(COLOUR_ORDER))
-
-
-def handles(inputs: dict[str, Any], dets: list[Detection]) -> bool:
-    """Whether a request is about the tabletop (its vocabulary, its subgoal or its frame)."""
-    actions = str(inputs.get("actions", "") or "")
-    if re.search(r"\bPush\b", actions):
-        return True
-    objects = set(re.split(r"[,\s]+", str(inputs.get("objects", "") or "")))
-    if objects & _COLOURED:
-        return True
-    sg = parse_call(str(inputs.get("subgoal", "") or ""))
-    if sg is not None and (sg.object in _COLOURED or sg.action == "Push"):
-        return True
-    return any(d.type in _COLOURED for d in dets)
-
 
 def _types(inputs: dict[str, Any]) -> list[str]:
     raw = str(inputs.get("objects", "") or "")
     types = [
         t.strip() for t in re.split(r"[,\n]", raw) if t.strip() and not t.strip().startswith("(")
     ]
-    return types or sorted(TABLETOP_TYPES)
+    return types
 
 
 def _join(items: list[str]) -> str:
@@ -400,4 +379,4 @@ def answer(template: str, inputs: dict[str, Any], dets: list[Detection]) -> str 
     return None
 
 
-__all__ = ["TABLETOP_TYPES", "answer", "handles", "look", "read_sequence", "write_std"]
+__all__ = ["answer", "look", "read_sequence", "write_std"]

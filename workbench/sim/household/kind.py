@@ -1,0 +1,21 @@
+"""The household scene kind, as registered (:class:`~workbench.sim.kind.SceneKind`)."""
+
+from __future__ import annotations
+
+from workbench.core.types import HOUSEHOLD_ACTIONS
+from workbench.sim.household import failures, schema
+from workbench.sim.household.suite import kitchen_suite
+from workbench.sim.household.world import KitchenWorld
+from workbench.sim.kind import SceneKind
+
+KIND = SceneKind(
+    name="household",
+    validate=schema.validate,
+    build=KitchenWorld,
+    actions=HOUSEHOLD_ACTIONS,
+    failures=failures.KINDS,
+    suites={"kitchen-v1": kitchen_suite},
+    cameras=("ego",),
+    robot=False,
+)
+"""ALFRED's household: an agent that walks to what it acts on, under ALFRED's rules."""

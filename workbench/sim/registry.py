@@ -1,0 +1,93 @@
+"""The one place scene kinds and scenes are registered, and where a scene is looked up by id.
+
+Two registries: :data:`KINDS` (``household``, ``tabletop``: each a
+:class:`~workbench.sim.kind.SceneKind`) and :data:`SCENES` (scene id -> its file and kind). A new
+room of an existing kind is one scene file, its assets and one ``SCENES.register`` line here; a
+new kind is a package with a ``kind`` module and one ``KINDS.register`` line. Everything else
+(loading a file, building a world, its failures, goal reader and suites) follows from the kind.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from workbench.core.errors import SceneFileError
+from workbench.core.registry import Registry
+from workbench.core.tasks import Task
+from workbench.core.world import World
+from workbench.sim.failures import FAILURES
+from workbench.sim.household.kind import KIND as HOUSEHOLD
+from workbench.sim.kind import SceneEntry, SceneKind
+from workbench.sim.scene_file import DEFAULT_KIND, read_scene_data, scene_path
+from workbench.sim.tabletop.kind import KIND as TABLETOP
+
+KINDS: Registry[SceneKind] = Registry("scene kind")
+SCENES: Registry[SceneEntry] = Registry("scene")
+SUITES: Registry[Callable[[str], list[Task]]] = Registry("task suite")
+"""Every kind's task suites by id."""
+
+
+def register_kind(kind: SceneKind) -> None:
+    """Register a scene kind with its failure kinds and task suites."""
+    KINDS.register(kind.name, kind)
+    for failure in kind.failures:
+        FAILURES.register(kind.name, failure)
+    for suite_id, factory in kind.suites.items():
+        SUITES.register(suite_id, factory)
+
+
+register_kind(HOUSEHOLD)
+register_kind(TABLETOP)
+
+SCENES.register("kitchen-v1", SceneEntry("kitchen-v1", HOUSEHOLD.name))
+SCENES.register("tabletop-ur5e-v1", SceneEntry("tabletop-ur5e-v1", TABLETOP.name))
+
+
+def kind_of(scene_id: str) -> SceneKind:
+    """The kind of the registered scene ``scene_id`` (unknown ids raise ``ConfigError``)."""
+    return KINDS.get(SCENES.get(scene_id).kind)
+
+
+def load_scene_file(path: str | Path) -> Any:
+    """Load and validate a scene file by the schema of its ``kind`` (``household`` if absent).
+
+    Raises:
+        SceneFileError: unreadable, not YAML, an unknown kind, or a field the schema rejects.
+    """
+    path = Path(path)
+    data = read_scene_data(path)
+    name = data.get("kind", DEFAULT_KIND)
+    if not isinstance(name, str) or name not in KINDS:
+        raise SceneFileError(
+            f"{path}: field 'kind': unknown scene kind {name!r} "
+            f"(allowed: {', '.join(KINDS.keys())})"
+        )
+    return KINDS.get(name).validate(data, path)
+
+
+def load_world(scene_id: str, *, width: int = 320, height: int = 240, seed: int = 0) -> World:
+    """Build the registered scene ``scene_id`` and reset it with ``seed``.
+
+    Raises:
+        ConfigError: unknown scene id. SceneFileError: the scene file does not validate, or it
+        is of another kind than the scene is registered as.
+    """
+    entry = SCENES.get(scene_id)
+    spec = load_scene_file(scene_path(entry.file))
+    if spec.id != scene_id:
+        raise SceneFileError(
+            f"{spec.path}: field 'id': {spec.id!r} does not match the scene id {scene_id!r}"
+        )
+    if spec.kind != entry.kind:
+        raise SceneFileError(
+            f"{spec.path}: field 'kind': {spec.kind!r}, but {scene_id!r} is registered as "
+            f"a {entry.kind} scene"
+        )
+    world = KINDS.get(entry.kind).build(spec, width=width, height=height)
+    world.reset(seed)
+    return world
+
+
+__all__ = ["KINDS", "SCENES", "SUITES", "kind_of", "load_scene_file", "load_world", "register_kind"]
