@@ -1,0 +1,114 @@
+"""Heat, Cool and Clean cues: which state change an instruction asks for, and its setting.
+
+The state change is read from its earliest cue (a state word, a toggled appliance, a place the
+object passes through); the same reading notes a second change named later and an object taken
+out of the fridge again, which decide where the object ends up in :mod:`.placing`.
+"""
+
+from __future__ import annotations
+
+from workbench.llm.offline import affordances as af
+from workbench.llm.offline import lexicon as lx
+from workbench.llm.offline.containers import ContainerReading
+from workbench.llm.offline.language import Mention
+from workbench.llm.offline.reading import APPLIANCE_OF, DEST_ROLES
+
+
+class StateReading(ContainerReading):
+    """The state change asked for, and a container that carries the object into its appliance."""
+
+    def _state(self) -> str | None:
+        """The state change asked for, by its earliest cue."""
+        found: list[tuple[int, str, str]] = []
+        for words, typ, how in (
+            (lx.HEAT_WORDS, "Heat", "heat it in the microwave"),
+            (lx.COOL_WORDS, "Cool", "cool it in the fridge"),
+            (lx.CLEAN_WORDS, "Clean", "rinse it in the sink"),
+        ):
+            found += [(j, typ, f"'{w}' → {how}") for j, w in self.has_word(words)]
+        for m in self.mentions:
+            c = self.clause(m)
+            verb_like = m.start == c.start or self.tokens[m.start - 1] in ("and", "to", "then")
+            if m.type == "Microwave" and verb_like and m.prep is None:
+                found.append((m.start, "Heat", "'microwave' used as a verb → heat"))
+            if c.kind == "toggle" and m.type == "Microwave":
+                found.append((m.start, "Heat", "the microwave is switched on → heat"))
+            if c.kind == "toggle" and m.type == "Faucet":
+                found.append((m.start, "Clean", "the water is turned on → clean"))
+        found += [
+            (m.start, typ, f"it goes into the {m.phrase} and then on elsewhere → {typ.lower()}")
+            for typ, m in self.intermediates()
+        ]
+        out = self._taken_out_of_fridge()
+        if out is not None:
+            found.append((out.start, "Cool", f"it goes into the {out.phrase} and out again → cool"))
+            self.taken_out = True
+        if not found:
+            return None
+        found.sort()
+        self.cues.append(found[0][2])
+        self.then_state = self._later_state_verb(found[0][1])
+        return found[0][1]
+
+    then_state = ""
+    """A second state change named by a later verb ("chill the tomato and heat it"): its
+    appliance is where the object goes when no place is named."""
+    taken_out = False
+    """The object is put in the fridge and taken out again ("... in the fridge and take it out")."""
+
+    def _later_state_verb(self, first: str) -> str:
+        for c in self.clauses:
+            if c.kind != "state":
+                continue
+            for words, typ in ((lx.HEAT_WORDS, "Heat"), (lx.COOL_WORDS, "Cool")):
+                if (c.verb in words or (typ == "Heat" and c.verb == "microwave")) and typ != first:
+                    return typ
+        return ""
+
+    def _taken_out_of_fridge(self) -> Mention | None:
+        """ "put the pan in the fridge and take it out": the fridge is visited, not the goal."""
+        fridge = self.g.best("Fridge")
+        for m in self.mentions:
+            c = self.clause(m)
+            if m.type != fridge or m.prep not in DEST_ROLES or c.kind != "put":
+                continue
+            for k in self.clauses[c.index + 1 :]:
+                words = self.tokens[k.start : k.end]
+                if k.kind == "take" and "out" in words or (k.verb == "remove" and "it" in words):
+                    return m
+        return None
+
+    def _state_in_container(self, state: str) -> tuple[Mention, Mention, str] | None:
+        """ "microwave a potato in a bowl", "chill a slice of tomato in a bowl": the container
+        carries the object into the appliance."""
+        appliance = self.g.best(APPLIANCE_OF[state])
+        ms = self.mentions
+        for i, m in enumerate(ms[1:], 1):
+            o = ms[i - 1]
+            c = self.clause(m)
+            if (
+                m.type not in af.MOVABLE_RECEPTACLES
+                or not (m.prep == "in" or (m.prep == "on" and m.type == "Plate"))
+                or c.kind != "state"
+                or self.clause(o).index != c.index
+                or not self.is_object(o)
+                or o.prep is not None
+            ):
+                continue
+            if any(
+                r.start > m.end
+                and self.is_place(r)
+                and r.prep in DEST_ROLES
+                and r.type != appliance
+                for r in ms
+            ):
+                continue  # the container goes somewhere else
+            if self._fits(o, m):
+                self.cues.append(
+                    f"'{o.phrase} {m.prep_word} the {m.phrase}': the {m.phrase} carries it into the {appliance}"
+                )
+                return o, m, appliance
+        return None
+
+
+__all__ = ["StateReading"]
