@@ -12,6 +12,7 @@ import pytest
 
 from workbench.core.errors import CancelledError
 from workbench.core.types import Detection, Subgoal
+from workbench.language.affordances import ALFRED_TYPES
 from workbench.llm.offline import (
     OfflineReasoner,
     build_plan,
@@ -21,7 +22,6 @@ from workbench.llm.offline import (
     write_cot,
     write_std,
 )
-from workbench.llm.offline.affordances import ALFRED_TYPES
 from workbench.llm.protocol import ChatRequest, ImagePart, Message, TextPart
 
 VOCAB = list(ALFRED_TYPES)

@@ -5,13 +5,13 @@ from __future__ import annotations
 import statistics
 
 import pytest
-from workbench.sim.tabletop.suite import seed_ok
 
 from workbench.core.types import Detection, Subgoal
 from workbench.evals.suites import suite_tasks
+from workbench.language.tabletop_language import goal_conditions, plan_ops, read_instruction
 from workbench.llm.offline.canonical import parse_plan
 from workbench.llm.offline.tabletop import answer, read_sequence
-from workbench.llm.offline.tabletop_language import goal_conditions, plan_ops, read_instruction
+from workbench.sim.tabletop.suite import seed_ok
 
 SCENE = "tabletop-ur5e-v1"
 TYPES = [

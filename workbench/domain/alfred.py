@@ -46,6 +46,7 @@ class _File(_Strict):
     thor_extra: str
     sliced: dict[str, str]
     pickupable: str
+    also_pickupable: str
     movable_receptacles: str
     openable: str
     toggleable: str
@@ -53,6 +54,7 @@ class _File(_Strict):
     knives: str
     state_changes: dict[str, _StateChange]
     accepts: dict[str, str]
+    names: list[dict[str, str]]
 
 
 @dataclass(frozen=True)
@@ -79,6 +81,8 @@ class Domain:
     sliced: dict[str, str]
     """Sliceable type -> the type of its pieces."""
     pickupable: frozenset[str]
+    """What an agent can pick up: the types the expert picks up, and the few others AI2-THOR
+    lets an agent pick up."""
     movable_receptacles: tuple[str, ...]
     openable: frozenset[str]
     toggleable: frozenset[str]
@@ -89,6 +93,8 @@ class Domain:
     """Task type (Heat, Cool, Clean) -> its state change."""
     accepts: dict[str, frozenset[str]]
     """Receptacle type -> the object types it accepts."""
+    synonyms: dict[str, tuple[str, ...]]
+    """Natural name (lower case, singular) -> the types it names, preferred first."""
 
     @cached_property
     def scene_types(self) -> frozenset[str]:
@@ -156,7 +162,7 @@ def load_domain(text: str, source: str = "alfred.yaml") -> Domain:
         objects=expand(f.objects),
         thor_extra=expand(f.thor_extra),
         sliced=dict(f.sliced),
-        pickupable=expand(f.pickupable),
+        pickupable=expand(f.pickupable) | expand(f.also_pickupable),
         movable_receptacles=_words(f.movable_receptacles),
         openable=expand(f.openable),
         toggleable=expand(f.toggleable),
@@ -167,7 +173,22 @@ def load_domain(text: str, source: str = "alfred.yaml") -> Domain:
             for task, s in f.state_changes.items()
         },
         accepts={r: expand(objs) for r, objs in f.accepts.items()},
+        synonyms=_synonyms(f.names, source),
     )
+
+
+def _synonyms(entries: list[dict[str, str]], source: str) -> dict[str, tuple[str, ...]]:
+    """``[{"Cup Mug": "cup"}, ...]`` -> ``{"cup": ("Cup", "Mug")}``; a later entry wins."""
+    out: dict[str, tuple[str, ...]] = {}
+    for k, entry in enumerate(entries):
+        if len(entry) != 1:
+            raise ConfigError(f"{source}: field 'names.{k}': one 'Types: phrases' pair per entry")
+        ((types, phrases),) = entry.items()
+        cands = tuple(types.split())
+        for phrase in phrases.split(","):
+            if phrase.strip():
+                out[phrase.strip()] = cands
+    return out
 
 
 ALFRED: Domain = load_domain(

@@ -39,6 +39,10 @@ pickupable: >-
   Plunger Pot Potato(Sliced) RemoteControl SaltShaker SoapBar SoapBottle Spatula Spoon SprayBottle
   Statue TennisRacket TissueBox ToiletPaper Tomato(Sliced) Vase Watch WateringCan WineBottle
 
+# Types AI2-THOR also lets an agent pick up, though the expert never does in the data.
+also_pickupable: >-
+  Boots PaperTowel PaperTowelRoll ScrubBrush TeddyBear ToiletPaperRoll Towel
+
 # Receptacles that can themselves be picked up; their contents move with them.
 movable_receptacles: >-
   Bowl Box Cup Mug Plate Pan Pot
@@ -202,3 +206,113 @@ accepts:
     Cloth
   TVStand: >-
     TissueBox
+
+# Natural names: the phrases people use for each type (lower case, singular), with the candidate
+# types they name, preferred first (a phrase names the first candidate the scene has). A later
+# entry for the same phrase replaces an earlier one. Everyday English, never one instruction's
+# wording.
+names:
+  - AlarmClock: alarm clock, alarm, clock, alarmclock
+  - Apple: apple, fruit
+  - BaseballBat: baseball bat, bat, baseball
+  - BasketBall: basketball, basket ball, ball
+  - Book: book, textbook, novel, notebook
+  - Bowl: bowl, dish bowl, glass bowl
+  - Bowl Box Pot Cup: container
+  - Box: box, cardboard box, carton, package
+  - Bread: bread, loaf, loaf of bread, bun, roll of bread
+  - ButterKnife: butter knife, butterknife, table knife, dinner knife
+  - CD: cd, disc, disk, dvd, compact disc, cds
+  - Candle: candle, candlestick
+  - CellPhone: cell phone, cellphone, phone, mobile phone, smartphone, mobile
+  - Cloth: cloth, rag, washcloth, wash cloth, dish cloth, dishcloth
+  - CreditCard: credit card, card, bank card, debit card, creditcard
+  - Cup Mug: cup
+  - Cup: glass, wine glass, martini glass, drinking glass, glass cup, wine cup, tumbler
+  - DishSponge: sponge, dish sponge, dishsponge, scrubber
+  - Egg: egg
+  - Fork: fork
+  - Glassbottle: glass bottle, glassbottle
+  - HandTowel Towel Cloth: towel, hand towel, handtowel
+  - Kettle: kettle, tea kettle, teakettle, teapot, tea pot
+  - KeyChain: key chain, keychain, key, keys, set of keys, key ring, keyring
+  - Knife ButterKnife: knife, kitchen knife, bread knife, large knife, sharp knife
+  - Ladle: ladle, laddle, soup ladle, scoop, ice cream scoop, serving spoon
+  - Laptop: laptop, lap top, computer, notebook computer, laptop computer
+  - Lettuce: lettuce, cabbage, head of lettuce, lettuce head, salad, green vegetable, leafy vegetable, leafy green
+  - Mug: mug, coffee mug, coffee cup, tea cup, teacup
+  - Newspaper: newspaper, paper, news paper, newsletter, magazine
+  - Pan: pan, frying pan, skillet, sauce pan, saucepan, fry pan
+  - PaperTowel PaperTowelRoll: paper towel, paper towels, roll of paper towels
+  - Pen: pen, ballpoint, marker
+  - Pencil: pencil
+  - PepperShaker: pepper shaker, pepper, peppershaker, pepper grinder
+  - Pillow: pillow, cushion, throw pillow
+  - Plate: plate, dish, saucer, tray, platter
+  - Plunger: plunger
+  - Pot: pot, cooking pot, stock pot, stockpot
+  - Potato: potato, spud
+  - RemoteControl: remote control, remote, controller, tv remote, remotecontrol, clicker
+  - SaltShaker: salt shaker, salt, saltshaker
+  - SaltShaker PepperShaker: shaker
+  - ScrubBrush: scrub brush, brush, toilet brush
+  - SoapBar: soap, bar of soap, soap bar, soapbar, bar
+  - SoapBottle: soap bottle, soap dispenser, dispenser, lotion, bottle of lotion, pump bottle, hand soap, bottle of soap, liquid soap, shampoo, soapbottle, dish soap, soap container
+  - Spatula: spatula, turner
+  - Spoon: spoon, teaspoon, tablespoon
+  - SprayBottle: spray bottle, spray, cleaner, spraybottle, bottle of cleaner, bottle of cleaning spray, cleaning spray, spray can, cleaning supply
+  - SprayBottle SoapBottle WineBottle Glassbottle: bottle
+  - Statue: statue, figurine, sculpture, statuette, figure
+  - TeddyBear: teddy bear, teddy, stuffed animal, bear
+  - TennisRacket: tennis racket, tennis racquet, racket, racquet
+  - TissueBox: tissue box, tissues, box of tissues, box of tissue, tissue, kleenex
+  - ToiletPaper ToiletPaperRoll: toilet paper, roll of toilet paper, toilet paper roll, tp, toilet roll, toiletpaper
+  - Tomato: tomato
+  - Vase: vase, jar, urn
+  - Watch: watch, wristwatch, wrist watch
+  - WateringCan: watering can, watering pot, wateringcan
+  - WineBottle: wine bottle, bottle of wine, wine, winebottle
+  - Boots: boots, boot
+  # furniture and places
+  - ArmChair Chair Sofa: chair, armchair, arm chair, recliner, sofa chair
+  - BathtubBasin Bathtub: bathtub, bath tub, tub, bath, bathtub basin
+  - Bed: bed, mattress
+  - Cabinet: cabinet, cupboard, cabinets, pantry, kitchen cabinet
+  - Cart: cart, rack, metal rack, trolley, metal shelf, metal cart
+  - CoffeeMachine: coffee maker, coffee machine, coffeemaker, coffeemachine, espresso machine, coffee pot maker
+  - CoffeeTable DiningTable SideTable: coffee table, center table, living room table, centre table
+  - CounterTop: counter, countertop, counter top, kitchen counter, island, kitchen island, worktop, bar counter, counters
+  - Desk: desk, writing desk, computer desk, study table
+  - DiningTable SideTable CoffeeTable Desk: table, dining table, kitchen table, round table, dinner table, dining room table, diningtable
+  - Drawer: drawer, drawers
+  - Dresser Desk: dresser, bureau, chest of drawers, tv stand, television stand, tv table, tvstand, chest
+  - Fridge: fridge, refrigerator, freezer, icebox
+  - GarbageCan: garbage can, garbage, trash, trash can, trashcan, bin, trash bin, garbage bin, recycling bin, recycle bin, waste basket, wastebasket, waste bin, dustbin, rubbish bin, wastepaper basket, basket
+  - HandTowelHolder TowelHolder: towel holder, towel rack, towel ring, towel bar
+  - LaundryHamper: laundry hamper, hamper, laundry basket
+  - Microwave: microwave, microwave oven, oven, microwaves
+  - Ottoman Sofa: ottoman, footstool, foot stool, stool, sofa stool, foot rest, footrest, pouf, bench
+  - Safe: safe, lockbox, strongbox
+  - Shelf: shelf, shelves, shelving, bookshelf, book shelf, shelf rack, entertainment center, bookcase, ledge
+  - SideTable DiningTable: side table, end table, night stand, nightstand, bedside table, night table, bedside, corner table, small table, endtable, sidetable, stand
+  - SinkBasin Sink: sink, sink basin, basin, kitchen sink, bathroom sink, sinkbasin, sinks
+  - Sofa: sofa, couch, couch cushion, sofa cushion, sofa seat, couch seat, loveseat, love seat, settee, divan
+  - StoveBurner: stove, burner, stove burner, stovetop, stove top, range, hob, cooktop, stoveburner, cooker, gas, gas stove, gas cooker
+  - Toaster: toaster
+  - Toilet: toilet, toilet tank, water tank, tank, flusher, commode, toilet lid, toilet seat
+  - ToiletPaperHanger: toilet paper holder, toilet paper hanger, toilet paper dispenser, paper holder, holder, roll holder
+  # fixtures and appliances
+  - DeskLamp FloorLamp: lamp, light, lamplight, lamp light, lantern
+  - DeskLamp FloorLamp: desk lamp, table lamp, small lamp, reading lamp, bedside lamp, desklamp
+  - FloorLamp DeskLamp: floor lamp, tall lamp, standing lamp, floorlamp, standard lamp
+  - Faucet: faucet, tap, water, spigot
+  - LightSwitch: light switch, lightswitch
+  - Television: television, tv, tv set
+  - HousePlant: plant, house plant, houseplant, potted plant
+  - Window: window
+  - Mirror: mirror
+  - Painting: painting, picture
+  # misspellings and longer phrasings
+  - Fridge: refridgerator
+  - DeskLamp: desk light
+  - WineBottle: bottle of wine

@@ -66,7 +66,6 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     env = _setup(cfg, task.scene)
     key = f"world:{task.scene}"
     if kind_of(task.scene).fresh_per_episode and env.get("used:" + key):
-
         env[key].close()
         env[key] = load_world(task.scene)
     env["used:" + key] = True

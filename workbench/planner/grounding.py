@@ -6,68 +6,9 @@ import re
 from dataclasses import dataclass
 from difflib import get_close_matches
 
-_ARTICLES = re.compile(r"\b(the|a|an|some|one|another|other|of|its|it)\b")
+from workbench.domain import ALFRED
 
-# Common phrasings that do not reduce to a type name by spacing and case alone. The value is a
-# list of candidates in order of preference; the first one present in the scene wins.
-SYNONYMS: dict[str, tuple[str, ...]] = {
-    "fridge": ("Fridge",),
-    "refrigerator": ("Fridge",),
-    "refridgerator": ("Fridge",),
-    "freezer": ("Fridge",),
-    "icebox": ("Fridge",),
-    "microwaveoven": ("Microwave",),
-    "oven": ("Microwave",),
-    "coffeemaker": ("CoffeeMachine",),
-    "coffeepot": ("CoffeeMachine",),
-    "espressomachine": ("CoffeeMachine",),
-    "sink": ("SinkBasin", "Sink"),
-    "kitchensink": ("SinkBasin", "Sink"),
-    "basin": ("SinkBasin", "BathtubBasin"),
-    "tap": ("Faucet",),
-    "water": ("Faucet",),
-    "counter": ("CounterTop",),
-    "countertop": ("CounterTop",),
-    "kitchencounter": ("CounterTop",),
-    "island": ("CounterTop",),
-    "table": ("DiningTable", "CoffeeTable", "SideTable", "Desk"),
-    "kitchentable": ("DiningTable",),
-    "diningroomtable": ("DiningTable",),
-    "endtable": ("SideTable",),
-    "nightstand": ("SideTable",),
-    "bedsidetable": ("SideTable",),
-    "stove": ("StoveBurner",),
-    "burner": ("StoveBurner",),
-    "stovetop": ("StoveBurner",),
-    "hob": ("StoveBurner",),
-    "trash": ("GarbageCan",),
-    "trashcan": ("GarbageCan",),
-    "bin": ("GarbageCan",),
-    "garbage": ("GarbageCan",),
-    "wastebasket": ("GarbageCan",),
-    "rubbishbin": ("GarbageCan",),
-    "cupboard": ("Cabinet",),
-    "lamp": ("DeskLamp", "FloorLamp"),
-    "light": ("DeskLamp", "FloorLamp"),
-    "desklight": ("DeskLamp",),
-    "knife": ("Knife", "ButterKnife"),
-    "butterknife": ("ButterKnife", "Knife"),
-    "phone": ("CellPhone",),
-    "cellphone": ("CellPhone",),
-    "mobile": ("CellPhone",),
-    "smartphone": ("CellPhone",),
-    "sponge": ("DishSponge",),
-    "salt": ("SaltShaker",),
-    "pepper": ("PepperShaker",),
-    "glass": ("Cup",),
-    "frypan": ("Pan",),
-    "fryingpan": ("Pan",),
-    "skillet": ("Pan",),
-    "saucepan": ("Pot",),
-    "loaf": ("Bread",),
-    "wine": ("WineBottle",),
-    "bottleofwine": ("WineBottle",),
-}
+_ARTICLES = re.compile(r"\b(the|a|an|some|one|another|other|of|its|it)\b")
 
 _SLICE_WORDS = re.compile(r"\b(slice|slices|sliced|piece|pieces|chopped|cut)\b")
 
@@ -89,6 +30,13 @@ def _key(text: str) -> str:
     text = re.sub(r"[^a-z0-9 ]", " ", text)
     text = _ARTICLES.sub(" ", text)
     return re.sub(r"\s+", "", text)
+
+
+SYNONYMS: dict[str, tuple[str, ...]] = {}
+"""Phrasings that do not reduce to a type name by spacing and case alone, keyed as names are
+looked up (lower case, no spaces or articles): the domain table's natural names."""
+for _phrase, _cands in ALFRED.synonyms.items():
+    SYNONYMS[_key(_phrase)] = _cands
 
 
 def _singular(key: str) -> str:

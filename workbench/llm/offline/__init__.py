@@ -9,9 +9,9 @@ calls, from the detections visible in the frame — never from the simulator's h
 - :func:`build_plan` — :class:`TaskAnalysis` → expert-style subgoals.
 """
 
+from workbench.language.interpret import TASK_TYPES, TaskAnalysis, interpret
+from workbench.language.mentions import Mention
 from workbench.llm.offline.canonical import parse_plan, render_plan
-from workbench.llm.offline.interpret import TASK_TYPES, TaskAnalysis, interpret
-from workbench.llm.offline.language import Mention
 from workbench.llm.offline.planning import build_plan
 from workbench.llm.offline.reasoner import TEMPLATES, OfflineReasoner
 from workbench.llm.offline.selfqa import read_qa, write_cot, write_std

@@ -17,9 +17,9 @@ import re
 from dataclasses import dataclass
 
 from workbench.core.types import Subgoal
-from workbench.llm.offline import affordances as af
+from workbench.language import affordances as af
+from workbench.language.interpret import TaskAnalysis
 from workbench.llm.offline.canonical import parse_plan
-from workbench.llm.offline.interpret import TaskAnalysis
 
 _TASK = re.compile(r"^\s*Task:\s*(.*)$", re.I | re.M)
 

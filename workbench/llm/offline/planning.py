@@ -13,9 +13,9 @@ so is a closed container the instruction says the object is taken out of.
 from __future__ import annotations
 
 from workbench.core.types import Subgoal
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline.interpret import TaskAnalysis
-from workbench.llm.offline.language import Grounder
+from workbench.language import affordances as af
+from workbench.language.interpret import TaskAnalysis
+from workbench.language.mentions import Grounder
 
 KNIFE_HABITS: tuple[str, ...] = ("feasible", "expert")
 """Where the knife is put down after slicing: ``feasible`` only where ALFRED's receptacle rules

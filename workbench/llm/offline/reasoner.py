@@ -16,11 +16,11 @@ from typing import Any
 
 from workbench.core.errors import CancelledError
 from workbench.core.types import Detection
-from workbench.llm.offline import affordances as af
+from workbench.language import affordances as af
+from workbench.language.interpret import TaskAnalysis, interpret
 from workbench.llm.offline import tabletop
 from workbench.llm.offline.canonical import render_plan
 from workbench.llm.offline.fewshot import imitate, read_examples
-from workbench.llm.offline.interpret import TaskAnalysis, interpret
 from workbench.llm.offline.planning import KNIFE_HABITS, build_plan
 from workbench.llm.offline.replan import revise
 from workbench.llm.offline.selfqa import read_qa, write_cot, write_std

@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass
 
 from workbench.core.types import Subgoal
-from workbench.llm.offline import affordances as af
+from workbench.language import affordances as af
 from workbench.llm.offline.canonical import find_calls, parse_plan
 from workbench.llm.offline.vision import container_order
 

@@ -13,9 +13,9 @@ from __future__ import annotations
 import re
 from dataclasses import replace
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline.interpret import TASK_TYPES, TaskAnalysis, interpret
-from workbench.llm.offline.language import Grounder
+from workbench.language import affordances as af
+from workbench.language.interpret import TASK_TYPES, TaskAnalysis, interpret
+from workbench.language.mentions import Grounder
 from workbench.llm.offline.planning import knife_rest
 
 _INSIDE = af.OPENABLE | {

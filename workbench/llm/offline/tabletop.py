@@ -9,7 +9,7 @@ its domain is the tabletop (:attr:`~workbench.llm.protocol.ChatRequest.domain`).
 The self-QA ends with the whole sequence in plain words ("open RedBox; move RedBlock into
 RedBox; ..."); the Task Planner reads its plan from that answer, so the plan follows the
 conversation (an edited answer changes the plan), and falls back on its own reading of the
-instruction (:mod:`workbench.llm.offline.tabletop_language`) where the conversation is silent.
+instruction (:mod:`workbench.language.tabletop_language`) where the conversation is silent.
 """
 
 from __future__ import annotations
@@ -18,9 +18,7 @@ import re
 from typing import Any
 
 from workbench.core.types import Detection, Subgoal
-from workbench.llm.offline.canonical import find_calls, render_plan
-from workbench.llm.offline.replan import revise
-from workbench.llm.offline.tabletop_language import (
+from workbench.language.tabletop_language import (
     COLOUR_ORDER,
     Op,
     Reading,
@@ -28,8 +26,10 @@ from workbench.llm.offline.tabletop_language import (
     plan_ops,
     read_instruction,
 )
+from workbench.language.tabletop_words import OTHER_COLOURS
+from workbench.llm.offline.canonical import find_calls, render_plan
+from workbench.llm.offline.replan import revise
 from workbench.llm.offline.tabletop_vision import feedback_text, look
-from workbench.llm.offline.tabletop_words import OTHER_COLOURS
 from workbench.llm.offline.vision import validity_text
 
 

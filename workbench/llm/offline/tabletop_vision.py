@@ -11,8 +11,8 @@ vanished object is looked for by opening every closed box and the drawer in view
 from __future__ import annotations
 
 from workbench.core.types import Detection, Subgoal
+from workbench.language.tabletop_language import COLOUR_ORDER, is_container
 from workbench.llm.offline.canonical import parse_call
-from workbench.llm.offline.tabletop_language import COLOUR_ORDER, is_container
 from workbench.llm.offline.vision import Seen, article, attribute, by_type, read_hand
 
 

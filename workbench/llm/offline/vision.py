@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from workbench.core.types import Detection, Subgoal
-from workbench.llm.offline import affordances as af
+from workbench.language import affordances as af
 from workbench.llm.offline.canonical import parse_call
 
 CONTAINERS: tuple[str, ...] = ("Fridge", "Cabinet", "Drawer", "Microwave", "Safe", "Box")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from workbench.core.types import HOUSEHOLD_ACTIONS
-from workbench.sim.household import failures, schema
+from workbench.sim.household import failures, goal_reading, schema
 from workbench.sim.household.suite import kitchen_suite
 from workbench.sim.household.world import KitchenWorld
 from workbench.sim.kind import SceneKind
@@ -14,6 +14,7 @@ KIND = SceneKind(
     build=KitchenWorld,
     actions=HOUSEHOLD_ACTIONS,
     failures=failures.KINDS,
+    read_goal=goal_reading.read_goal,
     suites={"kitchen-v1": kitchen_suite},
     cameras=("ego",),
     robot=False,

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from workbench.core.types import TABLETOP_ACTIONS
 from workbench.sim.kind import SceneKind
-from workbench.sim.tabletop import failures, schema
+from workbench.sim.tabletop import failures, goal_reading, schema
 from workbench.sim.tabletop.camera import CAMERAS
 from workbench.sim.tabletop.suite import tabletop_suite
 from workbench.sim.tabletop.world import build
@@ -15,6 +15,7 @@ KIND = SceneKind(
     build=build,
     actions=TABLETOP_ACTIONS,
     failures=failures.KINDS,
+    read_goal=goal_reading.read_goal,
     suites={"tabletop-ur5e-v1": tabletop_suite},
     cameras=CAMERAS,
     robot=True,

@@ -1,6 +1,6 @@
 """The words of tabletop instructions: colours, kinds, verbs, prepositions, clauses, stack order.
 
-The lexical half of :mod:`workbench.llm.offline.tabletop_language`: normalising the text,
+The lexical half of :mod:`workbench.language.tabletop_language`: normalising the text,
 finding object mentions ("the red and blue blocks", "all cups", "their corresponding boxes",
 "the red one"), cutting an instruction into clauses at sequence words and at "and"/"," before a
 new verb or a new object-destination pair, and reading a stacking order ("in reverse colour

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline import lexicon as lx
-from workbench.llm.offline.language import ADJECTIVES, Grounder, Mention
+from workbench.language import affordances as af
+from workbench.language import lexicon as lx
+from workbench.language.mentions import ADJECTIVES, Grounder, Mention
 
 DIRECTIONAL = frozenset(
     {"to", "into", "onto", "towards", "toward", "in to", "on to", "over to", "up to"}

@@ -7,11 +7,11 @@ out of the fridge again, which decide where the object ends up in :mod:`.placing
 
 from __future__ import annotations
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline import lexicon as lx
-from workbench.llm.offline.containers import ContainerReading
-from workbench.llm.offline.language import Mention
-from workbench.llm.offline.reading import APPLIANCE_OF, DEST_ROLES
+from workbench.language import affordances as af
+from workbench.language import lexicon as lx
+from workbench.language.containers import ContainerReading
+from workbench.language.mentions import Mention
+from workbench.language.reading import APPLIANCE_OF, DEST_ROLES
 
 
 class StateReading(ContainerReading):

@@ -4,7 +4,7 @@ A *mention* is a span of the instruction that names a thing ("the coffee maker",
 soap"), with the type it grounds to and the grammatical cues around it: the preposition that
 governs it ("from the fridge" is a source, "on the table" a destination, "by the lamp" a
 landmark), whether it is plural or counted ("two", "both"), and whether it is described as a
-slice. :mod:`workbench.llm.offline.interpret` assigns roles from these.
+slice. :mod:`workbench.language.interpret` assigns roles from these.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ import re
 from dataclasses import dataclass
 from functools import lru_cache
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline import lexicon as lx
+from workbench.language import affordances as af
+from workbench.language import lexicon as lx
 
 SLICE_NOUNS = af.words("slice piece chunk wedge half bit segment portion quarter section")
 SLICE_ADJ = af.words("sliced cut chopped diced halved quartered slice")

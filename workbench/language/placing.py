@@ -7,12 +7,12 @@ makes it Pick Two, the container of a Stack and whether the container is moved f
 
 from __future__ import annotations
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline import lexicon as lx
-from workbench.llm.offline.analysis import TaskAnalysis, TaskReading
-from workbench.llm.offline.language import ADJECTIVES, NUMBER_WORDS, Mention
-from workbench.llm.offline.reading import APPLIANCE_OF, DEST_ROLES
-from workbench.llm.offline.state_change import StateReading
+from workbench.language import affordances as af
+from workbench.language import lexicon as lx
+from workbench.language.analysis import TaskAnalysis, TaskReading
+from workbench.language.mentions import ADJECTIVES, NUMBER_WORDS, Mention
+from workbench.language.reading import APPLIANCE_OF, DEST_ROLES
+from workbench.language.state_change import StateReading
 
 _TWO_WORDS = lx.words("both two 2 pair another each all")
 

@@ -29,7 +29,7 @@ import re
 from dataclasses import dataclass, field
 
 from workbench.core.types import Subgoal
-from workbench.llm.offline.tabletop_words import (
+from workbench.language.tabletop_words import (
     COLOUR_ORDER,
     PREP_RE,
     VERB_RE,

@@ -8,16 +8,16 @@ Stack analysis and :mod:`.state_change` uses to carry an object into an applianc
 
 from __future__ import annotations
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline import lexicon as lx
-from workbench.llm.offline.language import (
+from workbench.language import affordances as af
+from workbench.language import lexicon as lx
+from workbench.language.mentions import (
     ADJECTIVES,
     NUMBER_WORDS,
     SLICE_NOUNS,
     Mention,
     singular,
 )
-from workbench.llm.offline.reading import DEST_ROLES, DIRECTIONAL, Reading
+from workbench.language.reading import DEST_ROLES, DIRECTIONAL, Reading
 
 _WITH_WORDS = ("with", "containing", "holding", "carrying")
 _CUT_VERBS = lx.words("slice cut chop dice")

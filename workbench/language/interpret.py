@@ -16,12 +16,12 @@ containers in :mod:`.containers`, and the placed and stacked analyses in :mod:`.
 
 from __future__ import annotations
 
-from workbench.llm.offline import lexicon as lx
-from workbench.llm.offline.analysis import TASK_TYPES, TaskAnalysis
-from workbench.llm.offline.examine import ExamineReading
-from workbench.llm.offline.language import Grounder, find_mentions, repair, tokenize
-from workbench.llm.offline.placing import PlacingReading
-from workbench.llm.offline.reading import APPLIANCE_OF
+from workbench.language import lexicon as lx
+from workbench.language.analysis import TASK_TYPES, TaskAnalysis
+from workbench.language.examine import ExamineReading
+from workbench.language.mentions import Grounder, find_mentions, repair, tokenize
+from workbench.language.placing import PlacingReading
+from workbench.language.reading import APPLIANCE_OF
 
 _PUSH_VERBS = lx.words("push pushing slide sliding shove nudge")
 _PROHIBITIONS = (("don", "t"), ("dont",), ("do", "not"), ("never",))

@@ -6,10 +6,10 @@ its own, beside the placing rules of :mod:`.placing`.
 
 from __future__ import annotations
 
-from workbench.llm.offline import affordances as af
-from workbench.llm.offline import lexicon as lx
-from workbench.llm.offline.analysis import TaskAnalysis, TaskReading
-from workbench.llm.offline.language import Mention
+from workbench.language import affordances as af
+from workbench.language import lexicon as lx
+from workbench.language.analysis import TaskAnalysis, TaskReading
+from workbench.language.mentions import Mention
 
 _LIVING_ROOM = lx.words("Sofa ArmChair Ottoman Television CoffeeTable RemoteControl TVStand")
 """Things that place a scene in a living room, where ALFRED's lamps stand on the floor."""

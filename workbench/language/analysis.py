@@ -9,8 +9,8 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
-from workbench.llm.offline.language import Mention
-from workbench.llm.offline.reading import Reading
+from workbench.language.mentions import Mention
+from workbench.language.reading import Reading
 
 TASK_TYPES: tuple[str, ...] = ("Pick", "Examine", "Clean", "Heat", "Cool", "Pick Two", "Stack")
 """ALFRED's seven task types (``DOMAIN.md`` §2)."""
