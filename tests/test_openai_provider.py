@@ -669,12 +669,6 @@ def test_every_registered_provider_has_an_example() -> None:
 
 @pytest.mark.parametrize("backend", PROVIDERS.keys())
 def test_make_model_round_trips_config(backend: str, tmp_path: Any) -> None:
-    if backend == "offline":
-        pytest.importorskip("workbench.llm.offline", reason="offline reasoner not written yet")
-        try:
-            from workbench.llm.offline import OfflineReasoner  # noqa: F401
-        except ImportError:
-            pytest.skip("offline reasoner not written yet")
     options = dict(EXAMPLE_OPTIONS[backend])
     if backend == "replay":
         options["session"] = _tiny_session(tmp_path)
