@@ -23,11 +23,22 @@ PACKAGE = "workbench"
 LAYERS: dict[str, int] = {
     name: level
     for level, names in enumerate(
-        ("core", "sim llm prompts", "planner", "session", "evals ui", "cli __main__")
+        (
+            "core",
+            "domain",
+            "language",
+            "sim llm prompts",
+            "planner",
+            "session",
+            "evals ui",
+            "cli __main__",
+        )
     )
     for name in names.split()
 }
-"""Top-level modules and packages named in DESIGN.md §2, lowest layer first."""
+"""Top-level modules and packages, lowest layer first: DESIGN.md §2, with the domain's facts
+(``domain``: ALFRED's table) and its language (``language``: the readings of instructions) below
+the simulator and the models, which both read them."""
 
 PLACED: dict[str, int] = {}
 """Top-level modules DESIGN.md does not name, with their layer (e.g. ``"console": 0``)."""
@@ -295,7 +306,7 @@ def test_checker_finds_upward_sibling_and_forbidden_imports(tmp_path: Path) -> N
         "workbench.ui.app -> workbench.evals.report",
         "workbench.ui.app -> workbench.sim.world",
     ]
-    assert "core (layer 0) imports planner (layer 2) above it" in layer_violations(root)[0]
+    assert "core (layer 0) imports planner (layer 4) above it" in layer_violations(root)[0]
 
 
 def test_checker_keeps_scene_kinds_apart(tmp_path: Path) -> None:

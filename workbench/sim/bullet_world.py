@@ -15,10 +15,13 @@ import weakref
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from workbench.core.errors import ConfigError
 from workbench.core.types import InjectedFailure, Outcome, Subgoal
 from workbench.core.world import MotionCallback
 from workbench.sim.failures import FAILURES, FailureKind, rng_for
+from workbench.sim.seg_camera import SegCamera
 from workbench.sim.state import ArmedFailure
 
 
@@ -83,6 +86,11 @@ class BulletWorld:
     @property
     def height(self) -> int:
         return self._height
+
+    def segmentation(self, camera: str | None = None) -> tuple[SegCamera, np.ndarray]:
+        """The named (else the planner's) camera and its segmentation buffer now: what the
+        frame's detections are derived from, for checks that they come from visible pixels."""
+        raise NotImplementedError
 
     def robots(self) -> list:
         """The robots drawn from a URDF (none unless the kind has one)."""

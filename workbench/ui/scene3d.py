@@ -145,7 +145,7 @@ class SceneView:
         self._bounds = None
         if geometry is None:
             return
-        movable = set(getattr(geometry, "movable_types", ()) or ())
+        movable = set(geometry.movable_types)
         groups: dict[tuple[str, str], list[Any]] = {}
         for part in geometry.parts:
             groups.setdefault((part.instance, part.link), []).append(part)
@@ -178,7 +178,7 @@ class SceneView:
                 )
             for j in geometry.joints:
                 self._joints[(j.instance, j.name)] = j
-            for robot in getattr(geometry, "robots", None) or ():
+            for robot in geometry.robots:
                 self._add_robot(robot)
             agent = self._links.get(("agent", "base"))
             if agent is not None and agent.frame is not None:

@@ -166,6 +166,10 @@ class KitchenWorld(BulletWorld):
         eye = np.array([xy[0] + 0.22 * math.cos(yaw), xy[1] + 0.22 * math.sin(yaw), h])
         st.gaze = tuple((eye + 2.0 * np.array([math.cos(yaw), math.sin(yaw), -0.35])).tolist())
 
+    def segmentation(self, camera: str | None = None) -> tuple[EgoCamera, np.ndarray]:
+        _, seg = self.camera.render(self.state)
+        return self.camera, seg
+
     def observe(self) -> Observation:
         rgb, seg = self.camera.render(self.state)
         return Observation(

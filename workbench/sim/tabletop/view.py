@@ -1,26 +1,23 @@
 """How the tabletop describes itself to a viewer that never touches pybullet.
 
 Three lists, all with current poses: mesh parts (the table, every link of the fixed pieces, the
-objects — :class:`~workbench.sim.household.world.MeshPart`, as the kitchen gives them), the lid and drawer
-joints (:class:`~workbench.sim.household.world.JointInfo`), and the robot as a URDF with its base pose and
-joint angles (:class:`RobotView`): a browser draws the arm from its URDF and moves it with the
-``joints["ur5e"]`` of each motion frame.
+objects, as :class:`~workbench.sim.viewer.MeshPart` like the kitchen's), the lid and drawer
+joints (:class:`~workbench.sim.viewer.JointInfo`), and the robot as a URDF with its base pose
+and joint angles (:class:`~workbench.sim.viewer.RobotView`): a browser draws the arm from its
+URDF and moves it with the ``joints["ur5e"]`` of each motion frame.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 from workbench.sim import articulated
 from workbench.sim.tabletop.robot import ARM_JOINTS, FINGER_JOINTS, ur5e_urdf
 from workbench.sim.tabletop.scene import ROBOT_ID, TABLE_ID, quat_yaw
 from workbench.sim.viewer import JointInfo, MeshPart, RobotView
 
-if TYPE_CHECKING:
-    from workbench.sim.tabletop.world import TabletopWorld
 
-
-def meshes(world: TabletopWorld) -> list[MeshPart]:
+def meshes(world: Any) -> list[MeshPart]:
     sc, st = world.scene, world.state
     c = sc.client
     out: list[MeshPart] = []
@@ -54,7 +51,7 @@ def meshes(world: TabletopWorld) -> list[MeshPart]:
     return out
 
 
-def articulations(world: TabletopWorld) -> list[JointInfo]:
+def articulations(world: Any) -> list[JointInfo]:
     out = []
     for pid in sorted(world.scene.pieces):
         for j in world.scene.pieces[pid].model.model.joints:
@@ -66,7 +63,7 @@ def articulations(world: TabletopWorld) -> list[JointInfo]:
     return out
 
 
-def robots(world: TabletopWorld) -> list[RobotView]:
+def robots(world: Any) -> list[RobotView]:
     arm = world.scene.arm
     pos, quat = arm.client.getBasePositionAndOrientation(arm.body)
     return [

@@ -121,6 +121,10 @@ class TabletopWorld(BulletWorld):
         st.touched.clear()
         st.clock = 0.0
 
+    def segmentation(self, camera: str | None = None) -> tuple[TabletopCameras, np.ndarray]:
+        _, seg = self.cameras.render(camera or CAMERAS[0])
+        return self.cameras, seg
+
     def observe(self, camera: str = "overview") -> Observation:
         """The overview frame (the planner's view) or the ``wrist`` frame, with detections."""
         rgb, seg = self.cameras.render(camera)
