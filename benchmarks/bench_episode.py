@@ -92,7 +92,7 @@ def main() -> None:
 
 def full_episodes(world: KitchenWorld, repeat: int) -> None:
     """The whole loop per task type: the suite's first task of each type, offline."""
-    from workbench.cli import stdout_to_stderr
+    from workbench.console import stdout_to_stderr
     from workbench.evals.suites import suite_tasks
     from workbench.llm.registry import make_model
     from workbench.session.runner import EpisodeConfig, EpisodeRunner

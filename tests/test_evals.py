@@ -190,6 +190,7 @@ def test_tabletop_episodes_run_in_a_fresh_world_whatever_ran_before() -> None:
 
 def test_ray_executor_gives_the_local_report() -> None:
     ray = pytest.importorskip("ray", reason="ray is not installed (pip install 'workbench[ray]')")
+    from workbench.evals.ray_executor import RayExecutor
     from workbench.evals.suite import SuiteEvalConfig, evaluate_suite
     from workbench.evals.suites import suite_tasks
 
@@ -200,7 +201,7 @@ def test_ray_executor_gives_the_local_report() -> None:
     try:
         seen: list[tuple[int, int]] = []
         remote = evaluate_suite(
-            cfg, tasks=tasks, executor="ray", progress=lambda d, t: seen.append((d, t))
+            cfg, tasks=tasks, executor=RayExecutor(), progress=lambda d, t: seen.append((d, t))
         )
     finally:
         ray.shutdown()

@@ -547,8 +547,9 @@ def test_eval_stops_at_a_configuration_error(server: WireServer, tmp_path: Path)
 def test_eval_suite_model_config_is_cached_for_remote_models(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from workbench.cli import build_parser, model_config_from_args
+    from workbench.cli import build_parser
     from workbench.evals.cli import _model_dict
+    from workbench.session.model_args import model_config_from_args
 
     monkeypatch.setenv("WORKBENCH_CACHE_DIR", str(tmp_path))
     remote = ["--backend", "openai", "--base-url", "http://127.0.0.1:1/v1", "--model", "m"]

@@ -7,132 +7,23 @@ stderr, no traceback). ``--json`` prints one JSON object on stdout and nothing e
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import os
 import sys
 import traceback
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from typing import Any
 
+from workbench.console import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    EXIT_OK,
+    EpisodeProgress,
+    say,
+    stdout_to_stderr,
+)
 from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
-
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
-
-
-@contextlib.contextmanager
-def stdout_to_stderr() -> Iterator[None]:
-    """Send fd 1 to stderr while the simulator runs: pybullet writes C warnings to stdout."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        os.dup2(2, 1)
-        yield
-    finally:
-        sys.stdout.flush()
-        with contextlib.suppress(Exception):  # C-level buffers (pybullet's banner) go to stderr too
-            import ctypes
-
-            ctypes.CDLL(None).fflush(None)
-        os.dup2(saved, 1)
-        os.close(saved)
-
-
-def _say(text: str) -> None:
-    print(text, file=sys.stderr, flush=True)
-
-
-def add_model_args(p: argparse.ArgumentParser) -> None:
-    """The backend options shared by run, serve and eval."""
-    p.add_argument(
-        "--backend", default="offline", help="offline (default), openai, or replay (see --session)"
-    )
-    p.add_argument("--base-url", help="OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1")
-    p.add_argument("--model", help="model name at the endpoint")
-    p.add_argument("--vision-model", help="model for the validity and feedback calls")
-    p.add_argument("--temperature", type=float)
-    p.add_argument("--max-tokens", type=int)
-    p.add_argument("--no-stream", action="store_true", help="ask the endpoint for whole answers")
-    p.add_argument(
-        "--session",
-        metavar="PATH",
-        help="for --backend replay: the recorded session (directory or session.json) to answer from",
-    )
-
-
-def model_config_from_args(
-    args: argparse.Namespace, chunk_delay_s: float = 0.0, cache: bool = False
-) -> Any:
-    """The :class:`ModelConfig` the backend options describe.
-
-    Args:
-        cache: Answer repeated calls from the response cache (``$WORKBENCH_CACHE_DIR`` or
-            ``.cache/llm/``) for providers worth caching (remote models; not ``offline``).
-    """
-    from workbench.llm.cache import cached_by_default, default_cache_dir
-    from workbench.session.runner import ModelConfig
-
-    if args.session and args.backend != "replay":
-        raise ConfigError(f"--session is for --backend replay, not {args.backend}")
-    cache_dir = str(default_cache_dir()) if cache and cached_by_default(args.backend) else None
-    return ModelConfig(
-        provider=args.backend,
-        model=args.model,
-        base_url=args.base_url,
-        vision_model=args.vision_model,
-        temperature=args.temperature,
-        max_tokens=args.max_tokens,
-        stream=not args.no_stream,
-        session=args.session,
-        chunk_delay_s=chunk_delay_s,
-        cache_dir=cache_dir,
-    )
-
-
-class _Progress:
-    """Prints the loop's progress on stderr as events arrive."""
-
-    def __init__(self) -> None:
-        self.streaming = False
-
-    def __call__(self, e: Any) -> None:
-        k = e.kind
-        if k == "qa" and e.source == "std":
-            _say("Self-QA:")
-            for i, p in enumerate(e.pairs, 1):
-                _say(f"  Q{i}: {p.question}\n  A{i}: {p.answer}")
-        elif k == "plan":
-            head = (
-                "Plan"
-                if e.plan.version == 1
-                else f"Revised plan v{e.plan.version} (resume at step {e.start_index + 1})"
-            )
-            _say(f"{head}:")
-            for i, sg in enumerate(e.plan.subgoals, 1):
-                _say(f"  {i:2d}. {sg}")
-            for w in e.warnings:
-                _say(f"  ! {w}")
-        elif k == "failure_injected":
-            _say(f"  ⚡ injected {e.failure.kind}: {e.failure.detail}")
-        elif k == "subgoal_finished":
-            mark = "ok  " if e.success else "FAIL"
-            extra = "" if e.success else f"  [{e.reason}: {e.message}]"
-            _say(f"  {mark} step {e.index + 1}: {e.subgoal}{extra}")
-        elif k == "validity":
-            _say(f"  VSR validity: {'valid' if e.valid else 'invalid'} — {e.reason}")
-        elif k == "redo":
-            _say(f"  VSR: redo {e.subgoal} (attempt {e.attempt})")
-        elif k == "feedback":
-            for p in e.pairs:
-                _say(f"  VSR feedback: {p.answer}")
-        elif k == "notice" and e.level != "info":
-            _say(f"  {e.level}: {e.message}")
-        elif k == "episode_finished":
-            goal = f", goal {e.goal.satisfied}/{e.goal.total}" if e.goal else ""
-            _say(
-                f"{'SUCCEEDED' if e.success else 'FAILED'}: {e.stop_reason}; {e.steps} steps, "
-                f"{e.replans} re-plans, {e.redos} redos, {e.llm_calls} LLM calls{goal}"
-            )
+from workbench.session.model_args import add_model_args, model_config_from_args
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -166,17 +57,17 @@ def cmd_run(args: argparse.Namespace) -> int:
     with stdout_to_stderr():
         runner = EpisodeRunner(config, session_dir=args.out, examples=examples)
         if not args.quiet:
-            runner.log.subscribe(_Progress())
+            runner.log.subscribe(EpisodeProgress())
         result = runner.run()
     if args.json:
         print(json.dumps(result, indent=2))
     error = runner.error
     if error is not None:
         # The model refused or failed: the session is written; say why in one line.
-        _say(f"error: {error} (session log: {result['session_dir']})")
+        say(f"error: {error} (session log: {result['session_dir']})")
         return EXIT_BAD_INPUT if isinstance(error, ConfigError) else EXIT_FAILED
     if not args.json:
-        _say(f"Session: {result['session_dir']} (transcript.md, session.json)")
+        say(f"Session: {result['session_dir']} (transcript.md, session.json)")
     return EXIT_OK if result["success"] else EXIT_FAILED
 
 
@@ -320,18 +211,18 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except KeyboardInterrupt:
-        _say("interrupted")
+        say("interrupted")
         return 130
     except (ConfigError, LLMConfigError) as e:
-        _say(f"error: {e}")
+        say(f"error: {e}")
         return EXIT_BAD_INPUT
     except WorkbenchError as e:
-        _say(f"error: {e}")
+        say(f"error: {e}")
         return EXIT_FAILED
     except Exception as e:  # noqa: BLE001 - the person gets one line, not a traceback
         if os.environ.get("WORKBENCH_DEBUG"):
             traceback.print_exc()
-        _say(f"internal error: {e.__class__.__name__}: {e} (set WORKBENCH_DEBUG=1 for details)")
+        say(f"internal error: {e.__class__.__name__}: {e} (set WORKBENCH_DEBUG=1 for details)")
         return EXIT_FAILED
 
 

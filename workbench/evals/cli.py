@@ -5,27 +5,14 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
+from workbench.console import ProgressBar
 from workbench.core.errors import ConfigError
+from workbench.session.model_args import add_model_args, model_config_from_args
 
-
-class _Bar:
-    """A progress bar on stderr when it is a terminal; silent otherwise."""
-
-    def __init__(self, label: str) -> None:
-        self.label = label
-        self.tty = sys.stderr.isatty()
-
-    def __call__(self, done: int, total: int) -> None:
-        if not self.tty:
-            return
-        width = 30
-        filled = int(width * done / max(total, 1))
-        sys.stderr.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+if TYPE_CHECKING:
+    from workbench.evals.suite import Executor
 
 
 def _gate(report: dict[str, Any], args: argparse.Namespace) -> int:
@@ -52,8 +39,6 @@ def _emit(report: dict[str, Any], args: argparse.Namespace) -> None:
 
 
 def _model_dict(args: argparse.Namespace) -> dict[str, Any]:
-    from workbench.cli import model_config_from_args
-
     return model_config_from_args(args, cache=not args.no_cache).model_dump(exclude_none=True)
 
 
@@ -72,7 +57,45 @@ def cmd_plans(args: argparse.Namespace) -> int:
         prompts_dir=args.prompts_dir,
         fewshot=fewshot_from_args(args),
     )
-    report = evaluate_plans(records, cfg, workers=args.workers, progress=_Bar("plans"))
+    report = evaluate_plans(records, cfg, workers=args.workers, progress=ProgressBar("plans"))
+    _emit(report, args)
+    return _gate(report, args)
+
+
+def _executor(args: argparse.Namespace) -> Executor | None:
+    """The episode executor ``--executor`` names; ``None`` is the suite's own (local) one."""
+    if args.executor == "ray":
+        from workbench.evals.ray_executor import RayExecutor
+
+        return RayExecutor(args.ray_address)
+    return None
+
+
+def cmd_suite(args: argparse.Namespace) -> int:
+    from workbench.evals.fewshot import fewshot_from_args
+    from workbench.evals.suite import SuiteEvalConfig, evaluate_suite
+    from workbench.evals.suites import suite_tasks
+
+    cfg = SuiteEvalConfig(
+        suite=args.suite,
+        variant=args.variant,
+        model=_model_dict(args),
+        seed=args.seed,
+        inject_rate=args.inject_rate,
+        prompts_dir=args.prompts_dir,
+        sessions_dir=args.sessions,
+        fewshot=fewshot_from_args(args),
+    )
+    tasks = suite_tasks(args.suite)
+    if args.limit:
+        tasks = tasks[: args.limit]
+    report = evaluate_suite(
+        cfg,
+        workers=args.workers,
+        tasks=tasks,
+        progress=ProgressBar("suite"),
+        executor=_executor(args),
+    )
     _emit(report, args)
     return _gate(report, args)
 
@@ -88,7 +111,6 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _common(p: argparse.ArgumentParser) -> None:
-    from workbench.cli import add_model_args
     from workbench.evals.fewshot import add_fewshot_args
 
     p.add_argument(
@@ -126,13 +148,16 @@ def register(sub: Any) -> None:
     _common(pl)
     pl.set_defaults(func=cmd_plans)
 
-    try:
-        from workbench.evals.suite_cli import register_suite
-    except ModuleNotFoundError as e:
-        if e.name != "workbench.evals.suite_cli":
-            raise
-    else:
-        register_suite(evs, _common, _emit, _gate)
+    su = evs.add_parser("suite", help="run a scene's task suite through the full loop (SR, GC)")
+    su.add_argument("--suite", default="kitchen-v1")
+    su.add_argument("--seed", type=int, default=0)
+    su.add_argument("--inject-rate", type=float, default=0.0)
+    su.add_argument("--limit", type=int)
+    su.add_argument("--sessions", metavar="DIR", help="keep every episode's session here")
+    su.add_argument("--executor", choices=["local", "ray"], default="local")
+    su.add_argument("--ray-address")
+    _common(su)
+    su.set_defaults(func=cmd_suite)
 
     cp = evs.add_parser("compare", help="the difference table of two reports")
     cp.add_argument("a")

@@ -11,15 +11,19 @@ without ``RAY_ADDRESS`` in the environment) a local Ray instance is started for 
 shut down after it; with an address the run joins that cluster, whose nodes need the workbench
 installed (and the scene and prompt files it reads). A Ray instance that is already initialised
 in the calling process (as in the tests) is used as it is.
+
+:class:`RayExecutor` is what the command line hands to
+:func:`~workbench.evals.suite.evaluate_suite`; the suite runner never imports this module.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from workbench.core.errors import ConfigError
-from workbench.evals.suite import SuiteEvalConfig, run_task
+from workbench.evals.suite import Progress, SuiteEvalConfig, run_task
 from workbench.evals.suites import Task
 
 
@@ -41,7 +45,7 @@ def run_ray(
     tasks: Sequence[Task],
     cfg: SuiteEvalConfig,
     address: str | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Progress | None = None,
 ) -> list[dict[str, Any]]:
     """Run every task as a Ray task; the rows in the order of ``tasks``."""
     ray = _ray()
@@ -77,3 +81,16 @@ def run_ray(
     finally:
         if started:
             ray.shutdown()
+
+
+@dataclass(frozen=True)
+class RayExecutor:
+    """An :class:`~workbench.evals.suite.Executor` that runs each episode as a Ray task."""
+
+    address: str | None = None
+    """The cluster to join; a local instance for the run when omitted (and no ``RAY_ADDRESS``)."""
+
+    def __call__(
+        self, tasks: Sequence[Task], cfg: SuiteEvalConfig, progress: Progress | None = None
+    ) -> list[dict[str, Any]]:
+        return run_ray(tasks, cfg, self.address, progress)

@@ -5,18 +5,23 @@ as ALFRED does (satisfied conditions over all episodes divided by all conditions
 independent and seeded (placements, injected failures), so the report is the same whatever the
 executor or worker count. Worker processes each build their own world once and reset it per task,
 or build a new one per task for worlds that ask for it (``fresh_per_episode``: the tabletop).
+
+Where the episodes run is the caller's choice: :func:`evaluate_suite` takes an
+:class:`Executor` (the Ray one is :class:`workbench.evals.ray_executor.RayExecutor`) and runs
+them in this process or a local process pool when it is given none.
 """
 
 from __future__ import annotations
 
 import tempfile
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
+from workbench.console import stdout_to_stderr
 from workbench.core.errors import LLMConfigError
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
@@ -37,6 +42,18 @@ class SuiteEvalConfig:
     """Keep each episode's session here; temporary (and discarded) when omitted."""
     fewshot: FewShotConfig | None = None
     """For variants that show examples (``llm-planner``); the defaults when omitted."""
+
+
+Progress = Callable[[int, int], None]
+"""Called with (episodes done, episodes in all) as rows come back."""
+
+
+class Executor(Protocol):
+    """Runs each task's episode (:func:`run_task`) somewhere; the rows in ``tasks`` order."""
+
+    def __call__(
+        self, tasks: Sequence[Task], cfg: SuiteEvalConfig, progress: Progress | None = None
+    ) -> list[dict[str, Any]]: ...
 
 
 _WORKER: dict[str, Any] = {}
@@ -60,7 +77,6 @@ def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
 
 def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     """One episode; returns its row for the report."""
-    from workbench.cli import stdout_to_stderr
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
     env = _setup(cfg, task.scene)
@@ -125,14 +141,43 @@ def _run_in_worker(args: tuple[Task, SuiteEvalConfig]) -> dict[str, Any]:
     return run_task(*args)
 
 
+def run_local(
+    tasks: Sequence[Task],
+    cfg: SuiteEvalConfig,
+    progress: Progress | None = None,
+    workers: int = 1,
+) -> list[dict[str, Any]]:
+    """The local executor: in this process, or in a pool of ``workers`` processes."""
+    rows: list[dict[str, Any]] = []
+    if workers <= 1:
+        for i, t in enumerate(tasks):
+            rows.append(run_task(t, cfg))
+            if progress:
+                progress(i + 1, len(tasks))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for i, row in enumerate(
+                pool.map(_run_in_worker, [(t, cfg) for t in tasks], chunksize=1)
+            ):
+                rows.append(row)
+                if progress:
+                    progress(i + 1, len(tasks))
+    return rows
+
+
 def evaluate_suite(
     cfg: SuiteEvalConfig,
     workers: int = 1,
     tasks: Iterable[Task] | None = None,
-    progress: Callable[[int, int], None] | None = None,
-    executor: str = "local",
-    ray_address: str | None = None,
+    progress: Progress | None = None,
+    executor: Executor | None = None,
 ) -> dict[str, Any]:
+    """Run the suite (or ``tasks``) and build its report.
+
+    Args:
+        workers: Processes for the local executor (ignored when ``executor`` is given).
+        executor: Where the episodes run; :func:`run_local` with ``workers`` when omitted.
+    """
     from workbench.planner.variants import VARIANTS
 
     if VARIANTS.get(cfg.variant).examples:
@@ -141,24 +186,10 @@ def evaluate_suite(
         check_fewshot(cfg.fewshot or FewShotConfig())
     todo = list(tasks) if tasks is not None else suite_tasks(cfg.suite)
     t0 = time.perf_counter()
-    rows: list[dict[str, Any]] = []
-    if executor == "ray":
-        from workbench.evals.ray_executor import run_ray
-
-        rows = run_ray(todo, cfg, ray_address, progress)
-    elif workers <= 1:
-        for i, t in enumerate(todo):
-            rows.append(run_task(t, cfg))
-            if progress:
-                progress(i + 1, len(todo))
+    if executor is not None:
+        rows = executor(todo, cfg, progress)
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for i, row in enumerate(
-                pool.map(_run_in_worker, [(t, cfg) for t in todo], chunksize=1)
-            ):
-                rows.append(row)
-                if progress:
-                    progress(i + 1, len(todo))
+        rows = run_local(todo, cfg, progress, workers)
     return build_suite_report(rows, cfg, time.perf_counter() - t0)
 
 

@@ -10,6 +10,8 @@ import argparse
 import json
 from typing import Any
 
+from workbench.console import EXIT_FAILED, EXIT_OK, EpisodeProgress, say, stdout_to_stderr
+
 
 def _describe(trace: Any) -> str:
     if not trace.finished:
@@ -22,7 +24,6 @@ def _describe(trace: Any) -> str:
 
 
 def cmd_replay(args: argparse.Namespace) -> int:
-    from workbench.cli import EXIT_FAILED, EXIT_OK, _Progress, _say, stdout_to_stderr
     from workbench.session.replay import replay_session
 
     with stdout_to_stderr():
@@ -30,21 +31,21 @@ def cmd_replay(args: argparse.Namespace) -> int:
             args.session,
             out=args.out,
             prompts_dir=args.prompts_dir,
-            subscriber=_Progress() if args.verbose else None,
+            subscriber=EpisodeProgress() if args.verbose else None,
         )
     if args.json:
         print(json.dumps(report.to_dict(), indent=2))
     first = report.first
     if first is None:
-        _say(f"identical: {_describe(report.replayed)}")
+        say(f"identical: {_describe(report.replayed)}")
     else:
-        _say(f"DIVERGED: {first.message}")
+        say(f"DIVERGED: {first.message}")
         for other in report.divergences[1:]:
-            _say(f"  also: {other.message}")
-        _say(f"  recorded: {_describe(report.recorded)}")
-        _say(f"  replayed: {_describe(report.replayed)}")
+            say(f"  also: {other.message}")
+        say(f"  recorded: {_describe(report.recorded)}")
+        say(f"  replayed: {_describe(report.replayed)}")
     if report.replay_dir:
-        _say(f"Replayed session: {report.replay_dir}")
+        say(f"Replayed session: {report.replay_dir}")
     return EXIT_OK if report.identical else EXIT_FAILED
 
 

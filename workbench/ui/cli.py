@@ -4,20 +4,15 @@ from __future__ import annotations
 
 import argparse
 import signal
-import sys
 import threading
 from pathlib import Path
 from typing import Any
 
-EXIT_OK = 0
-
-
-def _say(text: str) -> None:
-    print(text, file=sys.stderr, flush=True)
+from workbench.console import EXIT_OK, say, stdout_to_stderr
+from workbench.session.model_args import add_model_args, model_config_from_args
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
-    from workbench.cli import model_config_from_args, stdout_to_stderr
     from workbench.session.live import LiveConfig, LiveSession
     from workbench.ui.app import WorkbenchApp
 
@@ -39,7 +34,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     host = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
     url = f"http://{host}:{app.port}"
     print(url, flush=True)
-    _say(
+    say(
         f"Socratic Workbench at {url} (scene {live.scene}, backend {config.model.provider}); Ctrl-C stops it"
     )
 
@@ -57,19 +52,17 @@ def cmd_serve(args: argparse.Namespace) -> int:
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-        _say("stopping: finishing the open episode…")
+        say("stopping: finishing the open episode…")
         with stdout_to_stderr():
             live.close()
             app.close()
         if live.session_dir is not None:
-            _say(f"Last session: {live.session_dir}")
+            say(f"Last session: {live.session_dir}")
     return EXIT_OK
 
 
 def register(subparsers: Any) -> None:
     """Add ``workbench serve`` to the command line."""
-    from workbench.cli import add_model_args
-
     p = subparsers.add_parser("serve", help="open the browser workbench (a viser app)")
     p.add_argument("--scene", default="kitchen-v1")
     p.add_argument("--host", default="127.0.0.1")
