@@ -40,8 +40,9 @@ LAYERS: dict[str, int] = {
 (``domain``: ALFRED's table) and its language (``language``: the readings of instructions) below
 the simulator and the models, which both read them."""
 
-PLACED: dict[str, int] = {}
-"""Top-level modules DESIGN.md does not name, with their layer (e.g. ``"console": 0``)."""
+PLACED: dict[str, int] = {"console": 0}
+"""Top-level modules DESIGN.md does not name, with their layer: ``console`` (progress lines,
+one-line messages, stdout kept clean; the standard library only) sits with core."""
 
 TOP = max(LAYERS.values())
 FORBIDDEN: dict[tuple[str, str], str] = {
@@ -341,5 +342,5 @@ def test_checker_passes_a_clean_tree_and_flags_an_unplaced_module(tmp_path: Path
     root = _tree(tmp_path / "clean", files)
     graph = import_graph(root)
     assert (find_cycles(graph), layer_violations(root), unplaced(graph)) == ([], [], [])
-    messy = _tree(tmp_path / "messy", {**files, "console.py": "", "tools/__init__.py": ""})
-    assert unplaced(import_graph(messy)) == ["console", "tools"]
+    messy = _tree(tmp_path / "messy", {**files, "helpers.py": "", "tools/__init__.py": ""})
+    assert unplaced(import_graph(messy)) == ["helpers", "tools"]
