@@ -275,3 +275,15 @@ def test_an_injected_grasp_slip_is_recovered_through_vsr(run) -> None:
     assert result["replans"] >= 1 and {"validity", "feedback", "revision"} <= set(kinds)
     static, _ = run(DONE, seed=9, inject=["grasp_slip@3"], variant="static")
     assert not static["success"]
+
+
+def test_a_stack_in_colour_order_follows_the_order_the_rules_state() -> None:
+    text = "Stack the four cups in colour order."
+    assert plan_ops(read_instruction(text, TYPES).ops)[:2] == [
+        Subgoal(action="Pickup", object="BlueCup"),
+        Subgoal(action="Put", object="BlueCup", receptacle="RedCup"),
+    ]
+    rules = "- Cups stack.\n- The colour order is yellow, green, blue, red. A stack ..."
+    steps = plan_ops(read_instruction(text, TYPES, rules).ops)
+    assert steps[1] == Subgoal(action="Put", object="GreenCup", receptacle="YellowCup")
+    assert steps[-1] == Subgoal(action="Put", object="RedCup", receptacle="BlueCup")

@@ -137,7 +137,6 @@ def test_grasp_holds_through_a_fast_transfer(world: TabletopWorld) -> None:
 
     assert world.execute(sg("Put", "BlueBlock", "Plate"), on_motion=watch).success
     assert len(drift) > 20 and max(drift) < 0.002, max(drift)
-    assert world.object_states()[-1] is not None
     assert {s.id: s for s in world.object_states()}["BlueBlock_1"].parent == "Plate"
 
 

@@ -51,6 +51,7 @@ class _File(_Strict):
     openable: str
     toggleable: str
     lamps: str
+    surfaces: str
     knives: str
     state_changes: dict[str, _StateChange]
     accepts: dict[str, str]
@@ -88,6 +89,8 @@ class Domain:
     toggleable: frozenset[str]
     lamps: tuple[str, ...]
     """Lamps, preferred first."""
+    surfaces: tuple[str, ...]
+    """Open surfaces to set things down on, preferred first."""
     knives: tuple[str, ...]
     state_changes: dict[str, StateChange]
     """Task type (Heat, Cool, Clean) -> its state change."""
@@ -167,6 +170,7 @@ def load_domain(text: str, source: str = "alfred.yaml") -> Domain:
         openable=expand(f.openable),
         toggleable=expand(f.toggleable),
         lamps=_words(f.lamps),
+        surfaces=_words(f.surfaces),
         knives=_words(f.knives),
         state_changes={
             task: StateChange(task, s.state, s.receptacle, s.switch, expand(s.applies_to))

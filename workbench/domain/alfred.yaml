@@ -59,6 +59,10 @@ toggleable: >-
 lamps: >-
   DeskLamp FloorLamp
 
+# Open surfaces to set things down on, in order of preference.
+surfaces: >-
+  CounterTop DiningTable SideTable CoffeeTable Desk Shelf Dresser
+
 # Slicing needs one of these in hand (ALFRED: a held type whose name contains "Knife").
 knives: >-
   Knife ButterKnife

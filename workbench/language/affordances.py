@@ -32,6 +32,8 @@ STATE_AFTER: dict[str, str] = {task: sc.state for task, sc in ALFRED.state_chang
 LAMPS: tuple[str, ...] = ALFRED.lamps
 """Lamps, in order of preference when an instruction just says "lamp"."""
 KNIVES: tuple[str, ...] = ALFRED.knives
+SURFACES: tuple[str, ...] = ALFRED.surfaces
+"""Open surfaces to set things down on, preferred first."""
 TOGGLEABLE: frozenset[str] = ALFRED.toggleable
 ACCEPTS: dict[str, frozenset[str]] = ALFRED.accepts
 """Receptacle → the object types it takes (ALFRED's ``VAL_RECEPTACLE_OBJECTS``)."""

@@ -34,6 +34,7 @@ from workbench.language.tabletop_words import (
     PREP_RE,
     VERB_RE,
     colour_of,
+    colour_order,
     mask_order_phrases,
     mentions,
     normalise,
@@ -77,8 +78,9 @@ _PRONOUN_DEST = re.compile(
 class _Reader:
     """Reads clause after clause, remembering what "it", "both", "the other cups" refer to."""
 
-    def __init__(self, vocab: set[str]) -> None:
+    def __init__(self, vocab: set[str], order: tuple[str, ...]) -> None:
         self.vocab = vocab
+        self.order = order
         self.reading = Reading()
         self.last_objs: list[str] = []
         self.last_verb: str | None = None
@@ -264,7 +266,7 @@ class _Reader:
             return
         if not objs:
             return
-        order = stack_order(objs, clause, listed)
+        order = stack_order(objs, clause, listed, self.order)
         if base and base in order:
             order.remove(base)
             order = [base, *order]
@@ -295,9 +297,10 @@ _STACKING = re.compile(
 """Order words that make several cups or blocks put on one place a stack."""
 
 
-def read_instruction(instruction: str, object_types: list[str]) -> Reading:
-    """The instruction as ops over ``object_types`` (see the module docstring)."""
-    reader = _Reader(set(object_types))
+def read_instruction(instruction: str, object_types: list[str], rules: str = "") -> Reading:
+    """The instruction as ops over ``object_types`` (see the module docstring); a stack "in
+    colour order" follows the colour order the scene's ``rules`` state."""
+    reader = _Reader(set(object_types), colour_order(rules))
     for clause in split_clauses(normalise(instruction)):
         reader.clause(clause)
     return reader.reading

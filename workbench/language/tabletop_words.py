@@ -13,7 +13,8 @@ import re
 from dataclasses import dataclass, field
 
 COLOUR_ORDER: tuple[str, ...] = ("Red", "Blue", "Green", "Yellow")
-"""The colour order of the scene's rules (a stack in colour order has red at the bottom)."""
+"""The colours objects are named by, in the order a scene's rules use when they state none (a
+stack in colour order has the first at the bottom)."""
 COLOUR_WORDS = {c.lower(): c for c in COLOUR_ORDER}
 OTHER_COLOURS = frozenset(
     [
@@ -306,14 +307,30 @@ def verb_of(clause: str) -> str | None:
     return VERBS[word]
 
 
-def stack_order(objs: list[str], clause: str, listed: list[str]) -> list[str]:
-    """Bottom to top."""
-    by_colour = {o: next((c for c in COLOUR_ORDER if o.startswith(c)), "") for o in objs}
+def colour_order(rules: str) -> tuple[str, ...]:
+    """The colour order a scene's rules state ("The colour order is red, blue, green, yellow."),
+    each colour once; :data:`COLOUR_ORDER` when they state none. Colours the rules leave out
+    follow in the default order."""
+    m = re.search(r"\bcolou?r order is ([a-z ,]+)", rules.lower())
+    named = (
+        [COLOUR_WORDS[w] for w in re.findall(r"[a-z]+", m.group(1)) if w in COLOUR_WORDS]
+        if m
+        else []
+    )
+    named = list(dict.fromkeys(named))
+    return tuple(named + [c for c in COLOUR_ORDER if c not in named]) if named else COLOUR_ORDER
+
+
+def stack_order(
+    objs: list[str], clause: str, listed: list[str], order: tuple[str, ...] = COLOUR_ORDER
+) -> list[str]:
+    """Bottom to top; ``order`` is the scene's colour order."""
+    by_colour = {o: next((c for c in order if o.startswith(c)), "") for o in objs}
 
     def canon(items: list[str], reverse: bool = False) -> list[str]:
         return sorted(
             items,
-            key=lambda o: COLOUR_ORDER.index(by_colour[o]) if by_colour[o] else 9,
+            key=lambda o: order.index(by_colour[o]) if by_colour[o] else 9,
             reverse=reverse,
         )
 
@@ -335,7 +352,7 @@ def stack_order(objs: list[str], clause: str, listed: list[str]) -> list[str]:
         first = [o for o in objs if by_colour[o] == lo]
         last = [o for o in objs if by_colour[o] == hi]
         mid = [o for o in objs if o not in first + last]
-        ia, ib = COLOUR_ORDER.index(lo), COLOUR_ORDER.index(hi)
+        ia, ib = order.index(lo), order.index(hi)
         return first + canon(mid, reverse=ia > ib) + last
     m_pair = re.search(
         rf"\b({cw})(?:\s+\w+){{0,3}}?\s+(?:at|on|as)\s+the\s+(?:bottom|base)\b.*?\b({cw})(?:\s+\w+){{0,3}}?\s+(?:on\s+top|at\s+the\s+top)\b",

@@ -123,6 +123,11 @@ def slice_first(a: TaskAnalysis, g: Grounder, habit: str = "feasible") -> list[S
     ]
 
 
+def _admissible(action: str, actions: list[str] | tuple[str, ...] | None) -> bool:
+    """Whether the prompt offers ``action`` (every action is, when it lists none)."""
+    return actions is None or action in actions
+
+
 def build_plan(
     a: TaskAnalysis,
     object_types: list[str] | tuple[str, ...],
@@ -139,7 +144,7 @@ def build_plan(
         knife_habit: One of :data:`KNIFE_HABITS`.
     """
     g = Grounder.of(tuple(object_types))
-    if a.push and a.object_target and (actions is None or "Push" in actions):
+    if a.push and a.object_target and _admissible("Push", actions):
         return [Subgoal(action="Push", object=a.target, receptacle=a.parent_target or None)]
     if not a.object_target:
         if a.task_type == "Examine" and a.toggle_target:

@@ -17,7 +17,6 @@ from workbench.llm.offline.canonical import find_calls, parse_plan
 from workbench.llm.offline.vision import container_order
 
 _SENTENCE = re.compile(r"[^.\n]+(?:\.(?![A-Za-z])|\n|$)")
-_SURFACES = ("CounterTop", "DiningTable", "SideTable", "CoffeeTable", "Desk", "Shelf", "Dresser")
 
 
 @dataclass(frozen=True)
@@ -96,9 +95,9 @@ def apply_edits(remaining: list[Subgoal], edits: list[Edit], observed: set[str])
 def _prefer_observed(sg: Subgoal, observed: set[str]) -> Subgoal:
     """A set-down place the robot has not seen is swapped for a surface it has seen."""
     r = sg.receptacle
-    if sg.action != "Put" or not r or r in observed or not observed or r not in _SURFACES:
+    if sg.action != "Put" or not r or r in observed or not observed or r not in af.SURFACES:
         return sg
-    alt = next((s for s in _SURFACES if s in observed), None)
+    alt = next((s for s in af.SURFACES if s in observed), None)
     return Subgoal(action="Put", object=sg.object, receptacle=alt) if alt else sg
 
 

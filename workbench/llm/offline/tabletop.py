@@ -41,6 +41,11 @@ def _types(inputs: dict[str, Any]) -> list[str]:
     return types
 
 
+def _rules(inputs: dict[str, Any]) -> str:
+    """The scene's rules as the prompt gives them (its colour order, for stacks)."""
+    return str(inputs.get("rules", "") or "")
+
+
 def _join(items: list[str]) -> str:
     if len(items) <= 1:
         return "".join(items)
@@ -275,18 +280,20 @@ def read_sequence(text: str, types: list[str]) -> list[Op] | None:
 
 def answer_std(inputs: dict[str, Any]) -> str:
     instruction, types = str(inputs.get("instruction", "")), _types(inputs)
-    return write_std(read_instruction(instruction, types), why_nothing(instruction, types))
+    reading = read_instruction(instruction, types, _rules(inputs))
+    return write_std(reading, why_nothing(instruction, types))
 
 
 def answer_cot(inputs: dict[str, Any]) -> str:
-    return write_cot(read_instruction(str(inputs.get("instruction", "")), _types(inputs)))
+    instruction = str(inputs.get("instruction", ""))
+    return write_cot(read_instruction(instruction, _types(inputs), _rules(inputs)))
 
 
 def answer_tp(inputs: dict[str, Any], use_qa: bool) -> str:
     types = _types(inputs)
     ops = read_sequence(str(inputs.get("qa", "") or ""), types) if use_qa else None
     if ops is None:
-        ops = read_instruction(str(inputs.get("instruction", "")), types).ops
+        ops = read_instruction(str(inputs.get("instruction", "")), types, _rules(inputs)).ops
     steps = plan_ops(ops)
     if not steps:
         why = why_nothing(str(inputs.get("instruction", "")), types)

@@ -24,7 +24,6 @@ _FOOD = af.words(
 _SMALL_TOOLS = af.words(
     "Fork Spoon Knife ButterKnife Ladle Spatula KeyChain CreditCard Pen Pencil CD Watch CellPhone"
 )
-_SURFACES = ("CounterTop", "DiningTable", "SideTable", "CoffeeTable", "Desk", "Shelf", "Dresser")
 
 
 @dataclass
@@ -147,7 +146,7 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
         return Seen.unreadable(subgoal_text)
     seen = by_type(dets)
     holding, held_seen, believed = read_hand(held_text, dets)
-    surface = next((s for s in _SURFACES if s in seen), "")
+    surface = next((s for s in af.SURFACES if s in seen), "")
     base = {"held": holding, "surface": surface}
     o, r, act = sg.object, sg.receptacle, sg.action
     if act == "Put":
@@ -256,7 +255,7 @@ def _look_put(
             sg, target, f"The {target} is closed, so nothing can be put into it.", "closed", **base
         )
     if not af.accepts(target, o) or target in af.NOT_PICKUPABLE - af.RECEPTACLES:
-        alt = next((s for s in _SURFACES if s in seen and af.accepts(s, o)), "") or next(
+        alt = next((s for s in af.SURFACES if s in seen and af.accepts(s, o)), "") or next(
             (
                 t
                 for t in seen

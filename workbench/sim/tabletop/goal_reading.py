@@ -14,7 +14,9 @@ from workbench.language.tabletop_language import goal_conditions, read_instructi
 def read_goal(instruction: str, vocab: Vocabulary) -> Goal | None:
     """The tabletop goal the instruction asks for, or ``None``."""
     try:
-        conditions = goal_conditions(read_instruction(instruction, vocab.object_types).ops)
+        conditions = goal_conditions(
+            read_instruction(instruction, vocab.object_types, vocab.rules).ops
+        )
     except Exception:  # noqa: BLE001 - an unreadable instruction simply has no goal
         return None
     if not conditions:
