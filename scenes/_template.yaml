@@ -1,6 +1,7 @@
 # Scene file template — every field, with its meaning and default. Copy to scenes/<id>.yaml.
-# Files whose name starts with "_" are not scenes. Validated by workbench/sim/scene_schema.py:
-# an unknown key or a bad value is an error naming the file, the field and the allowed values.
+# Files whose name starts with "_" are not scenes. Validated by the schema of the file's kind
+# (this one: household, workbench/sim/household/schema.py): an unknown key or a bad value is an
+# error naming the file, the field and the allowed values.
 #
 # Units are metres and degrees. World frame: x east, y north, z up; the floor spans
 # [0, room.width] x [0, room.depth].
@@ -9,6 +10,7 @@
 # "forward" = out of the front face, "right" = to the right of a person standing in front of it
 # and facing it, z up.
 
+kind: household                 # optional (household is the default); a tabletop file says tabletop
 id: my-scene-v1                 # required; must equal the file name without .yaml
 description: One line shown in the scene list.   # required
 rules:                          # required; plain-language rules rendered into the prompts
@@ -77,7 +79,7 @@ furniture:                      # required, at least one entry
     initial: {open: false, on: false}   # start open (openables) / switched on (toggleables)
 
 objects:                        # required, at least one entry
-  - type: Mug                   # a pickupable ALFRED type with a model in workbench/sim/assets.py
+  - type: Mug                   # a pickupable ALFRED type with a model in workbench/sim/household/assets.py
     id: Mug_1                   # optional; default <type>_<n>
     candidates: [Cabinet_1, Cabinet]   # furniture ids, or furniture types (any instance);
                                 #   each must accept the type (DOMAIN.md §4)
