@@ -166,3 +166,24 @@ def test_default_models_cover_kitchen_types() -> None:
     spec = load_scene_file(scenes_dir() / "kitchen-v1.yaml")
     for f in spec.furniture:
         assert f.model == DEFAULT_MODELS[f.type]
+
+
+def test_a_scene_file_is_read_by_the_schema_of_its_kind(tmp_path: Path, base_data: dict) -> None:
+    spec = load_scene_file(_write(tmp_path, {**base_data, "kind": "household"}))
+    assert spec.kind == "household" and spec.id == "kitchen-v1"
+    with pytest.raises(SceneFileError, match=r"field 'kind'.*'spaceship'.*household, tabletop"):
+        load_scene_file(_write(tmp_path, {**base_data, "kind": "spaceship"}))
+    with pytest.raises(SceneFileError, match=r"furniture\[0\]\.position': unknown field"):
+        load_scene_file(_write(tmp_path, {**base_data, "kind": "tabletop"}))
+
+
+def test_a_scene_of_another_kind_than_registered_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    tabletop = yaml.safe_load((scenes_dir() / "tabletop-ur5e-v1.yaml").read_text())
+    (tmp_path / "kitchen-v1.yaml").write_text(
+        yaml.safe_dump({**tabletop, "id": "kitchen-v1"}), encoding="utf-8"
+    )
+    monkeypatch.setenv("WORKBENCH_SCENES_DIR", str(tmp_path))
+    with pytest.raises(SceneFileError, match=r"'tabletop', but 'kitchen-v1' is registered as"):
+        load_world("kitchen-v1")
