@@ -45,11 +45,27 @@ furniture:                      # required, at least one entry
   - type: Cabinet               # an ALFRED type name (not a pickupable type)
     id: Cabinet_1               # optional; default <type>_<n> in file order; form <Type>_<n>
     model: cabinet              # optional; default by type. One of: slab (CounterTop),
-                                #   cabinet (Fridge, Microwave, Cabinet: shell + revolute door
-                                #   + shelves), drawer (carcass + prismatic drawer), table,
-                                #   shelf (open boards), sink (carcass with a rim), basin
-                                #   (SinkBasin), bin (GarbageCan), faucet, burner (StoveBurner),
-                                #   coffee_machine, lamp (DeskLamp, FloorLamp)
+                                #   cabinet (Fridge, Microwave, Cabinet, Safe: shell + revolute
+                                #   door + shelves), drawer (carcass + prismatic drawer), table
+                                #   (DiningTable, SideTable, CoffeeTable, Desk), shelf (open
+                                #   boards), sink (carcass with a rim), basin (SinkBasin,
+                                #   BathtubBasin), bin (GarbageCan), faucet, burner
+                                #   (StoveBurner), coffee_machine, lamp (DeskLamp, FloorLamp).
+                                # Living rooms, bedrooms, bathrooms: sofa (Sofa), armchair
+                                #   (ArmChair): region "seat"; ottoman: "top"; bed (headboard
+                                #   at the back, foot forward; color is the duvet's): "top";
+                                #   dresser (drawer fronts that do not open): "top"; tv_stand:
+                                #   "top"; television (a fixture to stand on a tv_stand);
+                                #   toilet: "tank" and "seat" (closed lid); bathtub (Bathtub:
+                                #   shell and rim only; set a BathtubBasin, model basin, into
+                                #   its opening with its top at the rim, as a SinkBasin sits in
+                                #   a Sink: the opening is width - 0.2 by depth - 0.17, its
+                                #   centre 0.015 forward of the footprint centre); cart (wire
+                                #   shelves): "board_0" (0.14 m), one per shelves entry (one
+                                #   midway if none), and the top; towel_holder
+                                #   (HandTowelHolder, TowelHolder: a wall bar) and paper_hanger
+                                #   (ToiletPaperHanger): one item on the bar / hood. Wall
+                                #   fixtures: position z is the bottom of the wall plate.
     position: [1.3, 4.69, 0.0]  # footprint centre x, y; z = base height (0 on the floor,
                                 #   0.9 for an appliance standing on a counter)
     facing_deg: -90             # direction the front faces, from +x (90 = +y); default 0
@@ -64,8 +80,8 @@ furniture:                      # required, at least one entry
                                 #   fixed panel carrying the on/off light (microwave)
       travel: 0.4               # prismatic: how far the drawer slides out
       drawer_height: 0.18       # prismatic: inner height of the drawer box
-    shelves: [0.43]             # cabinet/shelf models: heights of interior boards; each board
-                                #   and the floor of the shell become placement regions
+    shelves: [0.43]             # cabinet/shelf/cart models: heights of interior boards; each
+                                #   board and the floor of the shell become placement regions
     regions:                    # optional; null (default) derives regions from the model
       - name: floor
         center: [-0.02, 0.0, 0.02]   # forward, right, height of the supporting surface

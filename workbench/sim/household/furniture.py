@@ -3,7 +3,8 @@
 Each builder turns a scene file's furniture entry into a
 :class:`~workbench.sim.articulated.FurnitureModel` (links of boxes, a revolute door or a
 prismatic drawer, placement regions, an on/off indicator). Frames are the furniture's local
-frame (see :mod:`workbench.sim.household.schema`).
+frame (see :mod:`workbench.sim.household.schema`). :data:`MODEL_BUILDERS` also holds the living
+room, bedroom and bathroom pieces of :mod:`workbench.sim.household.furniture_home`.
 """
 
 from __future__ import annotations
@@ -14,26 +15,10 @@ from collections.abc import Callable
 import numpy as np
 
 from workbench.sim.articulated import FurnitureModel, JointModel, LinkModel, Part, RegionModel
-from workbench.sim.household import rules
-from workbench.sim.household.schema import FurnitureSpec, RegionSpec
+from workbench.sim.household import furniture_home, rules
+from workbench.sim.household.furniture_common import regions_from_spec, top_region
+from workbench.sim.household.schema import FurnitureSpec
 from workbench.sim.meshes import HANDLE_RGBA, RGBA, TRANSPARENT, Vec3, rgba, shade
-
-
-def _regions_from_spec(specs: list[RegionSpec]) -> list[RegionModel]:
-    return [
-        RegionModel(
-            r.name,
-            r.link,
-            r.center,
-            r.size,
-            r.clearance,
-            r.inside,
-            r.max_items,
-            r.overhang,
-            r.walled,
-        )
-        for r in specs
-    ]
 
 
 def _door(
@@ -137,7 +122,7 @@ def _cabinet(spec: FurnitureSpec) -> FurnitureModel:
         )
         indicator = ("indicator", (0.2, 1.0, 0.3, 1.0), (0.12, 0.12, 0.12, 1.0))
     if spec.regions is not None:
-        regions = _regions_from_spec(spec.regions)
+        regions = regions_from_spec(spec.regions)
     else:
         regions = []
         tops = [s - t for s in sorted(spec.shelves)] + [h - t]
@@ -197,7 +182,7 @@ def _drawer(spec: FurnitureSpec) -> FurnitureModel:
         )
     ]
     if spec.regions is not None:
-        regions = _regions_from_spec(spec.regions)
+        regions = regions_from_spec(spec.regions)
     else:
         span = min(travel, dd) - 0.12
         regions = [
@@ -224,22 +209,11 @@ def _drawer(spec: FurnitureSpec) -> FurnitureModel:
     return FurnitureModel(links, joints, regions, sweep, None, "drawer_slide", travel, interact)
 
 
-def _top_region(spec: FurnitureSpec, z: float, margin: float) -> list[RegionModel]:
-    if spec.regions is not None:
-        return _regions_from_spec(spec.regions)
-    w, d, _ = spec.size
-    return [
-        RegionModel(
-            "top", "base", (0.0, 0.0, z), (d - 2 * margin, w - 2 * margin), None, False, None, False
-        )
-    ]
-
-
 def _slab(spec: FurnitureSpec) -> FurnitureModel:
     w, d, h = spec.size
     parts = [Part((0, 0, h - 0.02), (d, w, 0.04), rgba(spec.color))]
     return FurnitureModel(
-        [LinkModel("base", parts)], [], _top_region(spec, h, 0.04), interact_point=(d / 2, 0, h)
+        [LinkModel("base", parts)], [], top_region(spec, h, 0.04), interact_point=(d / 2, 0, h)
     )
 
 
@@ -257,7 +231,7 @@ def _table(spec: FurnitureSpec) -> FurnitureModel:
                 )
             )
     return FurnitureModel(
-        [LinkModel("base", parts)], [], _top_region(spec, h, 0.05), interact_point=(d / 2, 0, h)
+        [LinkModel("base", parts)], [], top_region(spec, h, 0.05), interact_point=(d / 2, 0, h)
     )
 
 
@@ -274,7 +248,7 @@ def _shelf(spec: FurnitureSpec) -> FurnitureModel:
     for z in boards:
         parts.append(Part((0, 0, z - t / 2), (d, w, t), shade(c, 1.05)))
     if spec.regions is not None:
-        regions = _regions_from_spec(spec.regions)
+        regions = regions_from_spec(spec.regions)
     else:
         regions = []
         for k, z in enumerate(boards):
@@ -326,7 +300,7 @@ def _open_box(spec: FurnitureSpec, lift: float = 0.0) -> FurnitureModel:
         Part((0, w / 2 - t / 2, h / 2), (d, t, h), c),
     ]
     if spec.regions is not None:
-        regions = _regions_from_spec(spec.regions)
+        regions = regions_from_spec(spec.regions)
     else:
         regions = [
             RegionModel(
@@ -377,7 +351,7 @@ def _burner(spec: FurnitureSpec) -> FurnitureModel:
         Part((0, 0, h + 0.002), (1.3 * r, 1.3 * r, 0.004), (0.35, 0.18, 0.12, 1.0), False, True),
     ]
     if spec.regions is not None:
-        regions = _regions_from_spec(spec.regions)
+        regions = regions_from_spec(spec.regions)
     else:
         regions = [RegionModel("top", "base", (0, 0, h), (r, r), None, False, 1, True)]
     return FurnitureModel([LinkModel("base", parts)], [], regions, interact_point=(0, 0, h))
@@ -406,7 +380,7 @@ def _coffee_machine(spec: FurnitureSpec) -> FurnitureModel:
         )
     ]
     if spec.regions is not None:
-        regions = _regions_from_spec(spec.regions)
+        regions = regions_from_spec(spec.regions)
     else:
         cx = (-d / 2 + tower_d + d / 2) / 2
         regions = [
@@ -458,6 +432,7 @@ MODEL_BUILDERS: dict[str, Callable[[FurnitureSpec], FurnitureModel]] = {
     "burner": _burner,
     "coffee_machine": _coffee_machine,
     "lamp": _lamp,
+    **furniture_home.HOME_BUILDERS,
 }
 
 

@@ -16,7 +16,7 @@ from workbench.sim.household.camera import EgoCamera
 from workbench.sim.household.scene import KitchenScene, Region
 from workbench.sim.state import WorldState
 
-FRONTLESS_MODELS = ("table", "bin")
+FRONTLESS_MODELS = ("table", "bin", "ottoman", "bed")
 """Furniture one may approach from any side."""
 
 

@@ -37,8 +37,21 @@ FurnitureModel = Literal[
     "burner",
     "coffee_machine",
     "lamp",
+    "sofa",
+    "armchair",
+    "ottoman",
+    "bed",
+    "dresser",
+    "tv_stand",
+    "television",
+    "toilet",
+    "bathtub",
+    "cart",
+    "towel_holder",
+    "paper_hanger",
 ]
-"""How a furniture piece is built from boxes (see :mod:`workbench.sim.household.assets`)."""
+"""How a furniture piece is built from boxes (see :mod:`workbench.sim.household.furniture` and
+:mod:`workbench.sim.household.furniture_home`)."""
 
 DEFAULT_MODELS: dict[str, str] = {
     "CounterTop": "slab",
@@ -51,7 +64,7 @@ DEFAULT_MODELS: dict[str, str] = {
     "SideTable": "table",
     "CoffeeTable": "table",
     "Desk": "table",
-    "Dresser": "table",
+    "Dresser": "dresser",
     "Shelf": "shelf",
     "Sink": "sink",
     "SinkBasin": "basin",
@@ -61,6 +74,19 @@ DEFAULT_MODELS: dict[str, str] = {
     "CoffeeMachine": "coffee_machine",
     "DeskLamp": "lamp",
     "FloorLamp": "lamp",
+    "Sofa": "sofa",
+    "ArmChair": "armchair",
+    "Ottoman": "ottoman",
+    "Bed": "bed",
+    "TVStand": "tv_stand",
+    "Television": "television",
+    "Toilet": "toilet",
+    "Bathtub": "bathtub",
+    "BathtubBasin": "basin",
+    "Cart": "cart",
+    "HandTowelHolder": "towel_holder",
+    "TowelHolder": "towel_holder",
+    "ToiletPaperHanger": "paper_hanger",
 }
 """The model used when a furniture entry names none."""
 
@@ -170,7 +196,7 @@ class FurnitureSpec(_Strict):
     color: tuple[Unit, Unit, Unit] = (0.7, 0.7, 0.7)
     articulation: ArticulationSpec | None = None
     shelves: list[Positive] = Field(default_factory=list)
-    """Heights of interior boards (``cabinet`` and ``shelf`` models); each gives a region."""
+    """Heights of interior boards (``cabinet``, ``shelf`` and ``cart`` models); each gives a region."""
     regions: list[RegionSpec] | None = None
     """Placement regions; ``null`` derives them from the model."""
     initial: InitialFurnitureState = Field(default_factory=InitialFurnitureState)
@@ -395,8 +421,10 @@ def _check_references(spec: SceneSpec, path: Path) -> None:
             raise _fail(path, f"{where}.initial.on", f"{f.type} is not toggleable")
         if f.initial.open and not rules.is_openable(f.type):
             raise _fail(path, f"{where}.initial.open", f"{f.type} is not openable")
-        if f.shelves and f.model not in ("cabinet", "shelf"):
-            raise _fail(path, f"{where}.shelves", "only the cabinet and shelf models have shelves")
+        if f.shelves and f.model not in ("cabinet", "shelf", "cart"):
+            raise _fail(
+                path, f"{where}.shelves", "only the cabinet, shelf and cart models have shelves"
+            )
         for s, h in enumerate(f.shelves):
             if h >= f.size[2]:
                 raise _fail(
