@@ -124,11 +124,13 @@ def test_broken_scene_names_the_field(
 
 
 def test_object_type_without_a_model_is_a_scene_error(tmp_path: Path, base_data: dict) -> None:
-    base_data["objects"][0].update(type="Vase", candidates=["DiningTable_1"])
-    path = _write(tmp_path, base_data)
+    from workbench.sim.household.assets import NO_MODEL
     from workbench.sim.household.world import KitchenWorld
 
-    with pytest.raises(SceneFileError, match=r"objects\[0\]\.type.*no model for 'Vase'"):
+    missing = sorted(NO_MODEL)[0]
+    base_data["objects"][0].update(type=missing, candidates=["DiningTable_1"])
+    path = _write(tmp_path, base_data)
+    with pytest.raises(SceneFileError, match=rf"objects\[0\]\.type.*no model for '{missing}'"):
         KitchenWorld(load_scene_file(path))
 
 

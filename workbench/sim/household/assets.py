@@ -1,25 +1,26 @@
 """Geometry for pickupable objects and the agent, built in code as trimesh meshes.
 
-Objects (food, tools, dishes) are trimesh primitives — revolved profiles, boxes, extruded convex
+Kitchen objects (food, tools, dishes) are trimesh primitives — revolved profiles, boxes, extruded convex
 sections — in a body frame centred on their bounding box. Sliceable objects also carry their
 three pre-cut pieces. Movable receptacles (Bowl, Mug, Pan ...) describe the region their
 contents rest on. The same meshes feed pybullet (``createVisualShape``/``createCollisionShape``
 with ``GEOM_MESH``) and any browser mirror (``KitchenWorld.meshes()``). Furniture geometry is in
-:mod:`workbench.sim.household.furniture`.
+:mod:`workbench.sim.household.furniture`; the things of living rooms, bedrooms and bathrooms
+are built in :mod:`workbench.sim.household.assets_home` and
+:mod:`workbench.sim.household.assets_bath`; :data:`OBJECT_BUILDERS` holds them all.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
 
 import numpy as np
 import trimesh
 
-from workbench.sim.household import rules
+from workbench.sim.household import assets_bath, assets_home, rules
+from workbench.sim.household.asset_types import ContainerRegion, ObjectAsset, finish
 from workbench.sim.meshes import (
-    RGBA,
     Vec3,
     box,
     concat,
@@ -27,45 +28,9 @@ from workbench.sim.meshes import (
     ellipsoid,
     prism,
     revolve,
-    rgba,
 )
 
 # ----------------------------------------------------------------------------- objects
-
-
-@dataclass(frozen=True)
-class ContainerRegion:
-    """Where contents rest inside a movable receptacle, in its body frame."""
-
-    center: Vec3
-    size: tuple[float, float]
-    clearance: float | None = None
-    max_items: int | None = None
-    overhang: bool = True
-
-
-@dataclass
-class ObjectAsset:
-    """A pickupable type's geometry in its body frame (origin at the bounding-box centre)."""
-
-    type: str
-    mesh: trimesh.Trimesh
-    rgba: RGBA
-    smooth: bool = False
-    mass: float = 0.2
-    container: ContainerRegion | None = None
-    pieces: list[tuple[trimesh.Trimesh, Vec3]] = field(default_factory=list)
-    """Sliced pieces: (mesh centred on itself, centre in this body's frame)."""
-
-    @property
-    def half_extents(self) -> np.ndarray:
-        b = self.mesh.bounds
-        return (b[1] - b[0]) / 2.0
-
-    @property
-    def rest_height(self) -> float:
-        """Distance from the body origin down to the lowest point."""
-        return float(-self.mesh.bounds[0][2])
 
 
 def _sphere_profile(r: float, cut: float, n: int = 8) -> list[tuple[float, float]]:
@@ -128,58 +93,23 @@ def _loaf_section(width: float, height: float, dome: float, n: int = 7) -> np.nd
     return _ccw(np.asarray(pts))
 
 
-def _recentre(asset_mesh: trimesh.Trimesh) -> np.ndarray:
-    shift = -asset_mesh.bounds.mean(axis=0)
-    asset_mesh.apply_translation(shift)
-    return shift
-
-
-def _finish(
-    type_: str,
-    mesh: trimesh.Trimesh,
-    rgb: tuple[float, float, float],
-    *,
-    smooth: bool = False,
-    mass: float = 0.2,
-    container: ContainerRegion | None = None,
-    pieces: list[trimesh.Trimesh] | None = None,
-) -> ObjectAsset:
-    shift = _recentre(mesh)
-    if container is not None:
-        c = np.asarray(container.center) + shift
-        container = ContainerRegion(
-            tuple(c.tolist()),
-            container.size,
-            container.clearance,
-            container.max_items,
-            container.overhang,
-        )
-    out_pieces = []
-    for p in pieces or []:
-        p.apply_translation(shift)
-        centre = p.bounds.mean(axis=0)
-        p.apply_translation(-centre)
-        out_pieces.append((p, tuple(centre.tolist())))
-    return ObjectAsset(type_, mesh, rgba(rgb), smooth, mass, container, out_pieces)
-
-
 def _fruit(type_: str, r: float, scale: Vec3, cut: float, rgb, mass: float) -> ObjectAsset:
     prof = _sphere_profile(r, cut)
     m = revolve(prof, sections=14)
     m.apply_scale(scale)
-    return _finish(type_, m, rgb, smooth=True, mass=mass, pieces=_slice_revolved(prof, scale))
+    return finish(type_, m, rgb, smooth=True, mass=mass, pieces=_slice_revolved(prof, scale))
 
 
 def _hollow(profile, rgb, type_, container: ContainerRegion, extras=(), mass=0.3) -> ObjectAsset:
     m = concat([revolve(profile, sections=18), *extras])
-    return _finish(type_, m, rgb, mass=mass, container=container)
+    return finish(type_, m, rgb, mass=mass, container=container)
 
 
 def _utensil(
     head: list[trimesh.Trimesh], handle_len: float, handle_w: float, handle_t: float, rgb, type_
 ) -> ObjectAsset:
     handle = box((handle_len, handle_w, handle_t), (-handle_len / 2, 0, handle_t / 2))
-    return _finish(type_, concat([handle, *head]), rgb, mass=0.05)
+    return finish(type_, concat([handle, *head]), rgb, mass=0.05)
 
 
 def _bread() -> ObjectAsset:
@@ -189,7 +119,7 @@ def _bread() -> ObjectAsset:
     gap = 0.004
     edges = np.linspace(-length / 2, length / 2, 4)
     pieces = [prism(sec, edges[k] + gap / 2, edges[k + 1] - gap / 2) for k in range(3)]
-    return _finish("Bread", m, (0.8, 0.56, 0.27), mass=0.3, pieces=pieces)
+    return finish("Bread", m, (0.8, 0.56, 0.27), mass=0.3, pieces=pieces)
 
 
 def _spoon() -> ObjectAsset:
@@ -218,7 +148,7 @@ def _kettle() -> ObjectAsset:
         box((0.025, 0.02, 0.09), (-0.105, 0, 0.12)),
         box((0.07, 0.02, 0.02), (-0.07, 0, 0.17)),
     ]
-    return _finish("Kettle", concat([body, spout, *handle]), (0.78, 0.12, 0.3), mass=0.6)
+    return finish("Kettle", concat([body, spout, *handle]), (0.78, 0.12, 0.3), mass=0.6)
 
 
 def _ladle() -> ObjectAsset:
@@ -227,12 +157,12 @@ def _ladle() -> ObjectAsset:
     )
     cup.apply_translation((0.04, 0, 0))
     handle = box((0.22, 0.014, 0.008), (-0.11 - 0.005, 0, 0.035))
-    return _finish("Ladle", concat([cup, handle]), (0.48, 0.55, 0.72), mass=0.1)
+    return finish("Ladle", concat([cup, handle]), (0.48, 0.55, 0.72), mass=0.1)
 
 
 def _shaker(type_: str, rgb) -> ObjectAsset:
     m = revolve([(0, 0), (0.021, 0), (0.021, 0.07), (0.017, 0.085), (0, 0.088)], 14)
-    return _finish(type_, m, rgb, mass=0.1)
+    return finish(type_, m, rgb, mass=0.1)
 
 
 OBJECT_BUILDERS: dict[str, Callable[[], ObjectAsset]] = {
@@ -240,7 +170,7 @@ OBJECT_BUILDERS: dict[str, Callable[[], ObjectAsset]] = {
     "Tomato": lambda: _fruit("Tomato", 0.036, (1, 1, 0.85), 0.75, (0.96, 0.3, 0.12), 0.15),
     "Potato": lambda: _fruit("Potato", 0.035, (1.45, 1.0, 0.8), 0.7, (0.62, 0.46, 0.26), 0.2),
     "Lettuce": lambda: _fruit("Lettuce", 0.072, (1, 1, 0.85), 0.7, (0.45, 0.8, 0.3), 0.3),
-    "Egg": lambda: _finish(
+    "Egg": lambda: finish(
         "Egg",
         _scaled(revolve(_sphere_profile(0.022, 0.6), 12), (1, 1, 1.35)),
         (0.97, 0.93, 0.8),
@@ -314,21 +244,25 @@ OBJECT_BUILDERS: dict[str, Callable[[], ObjectAsset]] = {
     "Ladle": _ladle,
     "SaltShaker": lambda: _shaker("SaltShaker", (0.95, 0.95, 0.97)),
     "PepperShaker": lambda: _shaker("PepperShaker", (0.16, 0.13, 0.12)),
-    "DishSponge": lambda: _finish(
+    "DishSponge": lambda: finish(
         "DishSponge", box((0.1, 0.065, 0.03)), (0.98, 0.85, 0.15), mass=0.02
     ),
-    "Book": lambda: _finish("Book", box((0.2, 0.14, 0.035)), (0.45, 0.22, 0.62), mass=0.4),
-    "CellPhone": lambda: _finish(
-        "CellPhone", box((0.14, 0.07, 0.01)), (0.08, 0.08, 0.1), mass=0.15
-    ),
-    "WineBottle": lambda: _finish(
+    "Book": lambda: finish("Book", box((0.2, 0.14, 0.035)), (0.45, 0.22, 0.62), mass=0.4),
+    "CellPhone": lambda: finish("CellPhone", box((0.14, 0.07, 0.01)), (0.08, 0.08, 0.1), mass=0.15),
+    "WineBottle": lambda: finish(
         "WineBottle",
         revolve([(0, 0), (0.035, 0), (0.035, 0.2), (0.013, 0.25), (0.013, 0.3), (0, 0.3)], 16),
         (0.1, 0.36, 0.16),
         mass=0.8,
     ),
+    **assets_home.HOME_BUILDERS,
+    **assets_bath.BATH_BUILDERS,
 }
-"""Pickupable types this module can build."""
+"""Pickupable types that have a model: the kitchen's, then the other rooms'."""
+
+NO_MODEL: frozenset[str] = frozenset({"PaperTowel", "ToiletPaperRoll"})
+"""Pickupable types of the domain table that no room holds and nothing builds: names from older
+AI2-THOR releases, for what the rooms hold as PaperTowelRoll and ToiletPaper."""
 
 SLICED_RGB: dict[str, tuple[float, float, float]] = {
     "AppleSliced": (0.96, 0.9, 0.62),

@@ -259,7 +259,8 @@ class KitchenWorld(BulletWorld):
     # ------------------------------------------------------------------ for viewers
 
     def meshes(self) -> list[MeshPart]:
-        """Every mesh with its current pose and colour (objects, furniture links, agent, room).
+        """Every mesh with its current pose and colour (objects, one part per colour; furniture
+        links; the agent; the room).
 
         The trimesh objects are built once and shared between calls: copy one before changing it.
         Poses of objects and the agent then follow ``MotionFrame.bodies``; furniture links follow
@@ -285,18 +286,20 @@ class KitchenWorld(BulletWorld):
         for oid in sorted(sc.objects):
             info = sc.objects[oid]
             pos, quat = c.getBasePositionAndOrientation(info.body)
-            out.append(
-                MeshPart(
-                    oid,
-                    info.type,
-                    "base",
-                    info.mesh,
-                    sc.display_rgba(oid, st.objects[oid].dirty),
-                    tuple(pos),
-                    tuple(quat),
-                    visible=st.objects[oid].active,
+            colours = [(info.mesh, sc.display_rgba(oid, st.objects[oid].dirty)), *info.accents]
+            for mesh, rgba in colours:
+                out.append(
+                    MeshPart(
+                        oid,
+                        info.type,
+                        "base",
+                        mesh,
+                        rgba,
+                        tuple(pos),
+                        tuple(quat),
+                        visible=st.objects[oid].active,
+                    )
                 )
-            )
         pos, quat = c.getBasePositionAndOrientation(sc.agent_body)
         out.append(
             MeshPart(
