@@ -90,7 +90,11 @@ def test_scenes_and_prompts() -> None:
     p = wb("scenes", "--json")
     assert p.returncode == 0, p.stderr
     scenes = json.loads(p.stdout)
-    assert scenes[0]["id"] == "kitchen-v1" and scenes[0]["objects"]["Apple"] >= 2
+    kitchen = next(s for s in scenes if s["id"] == "kitchen-v1")
+    assert kitchen["objects"]["Apple"] >= 2
+    assert {"livingroom-v1", "bedroom-v1", "bathroom-v1", "tabletop-ur5e-v1"} <= {
+        s["id"] for s in scenes
+    }
     p = wb("prompts", "--json")
     assert p.returncode == 0
     names = {t["name"] for t in json.loads(p.stdout)["templates"]}

@@ -175,6 +175,10 @@ def room_data() -> dict:
             {"type": "CellPhone", "candidates": ["Bed"]},
             {"type": "DishSponge", "candidates": ["Cart"]},
             {"type": "Mug", "candidates": ["Cart"]},
+            {"type": "TissueBox", "candidates": ["TVStand"]},
+            {"type": "HandTowel", "candidates": ["HandTowelHolder"]},
+            {"type": "Towel", "candidates": ["TowelHolder"]},
+            {"type": "ToiletPaper", "candidates": ["ToiletPaperHanger"]},
         ],
     }
 
@@ -223,7 +227,8 @@ def test_every_receptacle_takes_an_object_it_accepts(world: KitchenWorld) -> Non
         if oid is None:
             without.add(sc.furniture[fid].type)
             continue
-        world.place_object(oid, fid)
+        if world.state.objects[oid].parent != fid:  # a one-item holder may hold it from the start
+            world.place_object(oid, fid)
         o = world.state.objects[oid]
         assert o.parent == fid, (oid, fid)
         reg = next(r for r in sc.furniture[fid].regions if r.name == o.region)
@@ -231,9 +236,7 @@ def test_every_receptacle_takes_an_object_it_accepts(world: KitchenWorld) -> Non
         pos = world.controller.object_point(oid)
         assert abs(pos[2] - sc.objects[oid].rest - origin[2]) < 0.03, (oid, fid, pos, origin)
         assert 0.05 <= origin[2] <= world.spec.agent.camera_height
-    assert without == {"TVStand", "HandTowelHolder", "TowelHolder", "ToiletPaperHanger"}
-    for t in without:
-        assert not set(rules.RECEPTACLE_ACCEPTS[t]) & set(assets.OBJECT_BUILDERS)
+    assert without == set()
 
 
 def test_the_television_blocks_only_part_of_the_stand(world: KitchenWorld) -> None:
@@ -266,13 +269,4 @@ def test_the_agent_puts_an_accepted_object_on_every_receptacle(world: KitchenWor
         assert out.success and out.instance == fid, out
         assert world.state.objects[oid].parent == fid
         done.add(rtype)
-    assert done == {
-        "Sofa",
-        "ArmChair",
-        "Ottoman",
-        "Bed",
-        "Dresser",
-        "Toilet",
-        "BathtubBasin",
-        "Cart",
-    }
+    assert done == {f.type for f in world.spec.furniture if rules.is_receptacle(f.type)}

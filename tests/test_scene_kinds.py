@@ -102,12 +102,12 @@ def _situations(world) -> Iterator[tuple[list[Subgoal], list[Subgoal]]]:
     scene's vocabulary: picking things up, opening things, and putting what is held somewhere
     (an opened container first)."""
     v = world.vocabulary()
-    picks, opens = v.pickupable_types[:6], v.openable_types[:3]
-    yield [], [sg("Pickup", t) for t in picks] + [sg("Open", r) for r in opens]
+    picks, opens = v.pickupable_types, v.openable_types
+    yield [], [sg("Pickup", t) for t in picks[:6]] + [sg("Open", r) for r in opens]
     for r in opens:
-        for t in picks[:3]:
+        for t in picks:
             yield [sg("Open", r), sg("Pickup", t)], [sg("Put", t, r)]
-    for t in picks:
+    for t in picks[:6]:
         yield [sg("Pickup", t)], [sg("Put", t, r) for r in v.receptacle_types[:4]]
 
 

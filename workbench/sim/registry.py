@@ -42,6 +42,9 @@ register_kind(HOUSEHOLD)
 register_kind(TABLETOP)
 
 SCENES.register("kitchen-v1", SceneEntry("kitchen-v1", HOUSEHOLD.name))
+SCENES.register("livingroom-v1", SceneEntry("livingroom-v1", HOUSEHOLD.name))
+SCENES.register("bedroom-v1", SceneEntry("bedroom-v1", HOUSEHOLD.name))
+SCENES.register("bathroom-v1", SceneEntry("bathroom-v1", HOUSEHOLD.name))
 SCENES.register("tabletop-ur5e-v1", SceneEntry("tabletop-ur5e-v1", TABLETOP.name))
 
 

@@ -262,7 +262,8 @@ def _rounded(
 
 def _toilet(spec: FurnitureSpec) -> FurnitureModel:
     """Tank at the back, a round bowl forward of it on a narrower foot, a seat and its closed lid
-    on the bowl. Regions: ``tank`` (the tank lid) and ``seat`` (the closed lid)."""
+    on the bowl. Regions: ``tank`` (the tank lid) and ``seat`` (the closed lid); what lies there
+    may overhang them (a folded newspaper on the tank lid)."""
     w, d, h = spec.size
     c = rgba(spec.color)
     bw = min(0.38, w - 0.02)
@@ -287,8 +288,10 @@ def _toilet(spec: FurnitureSpec) -> FurnitureModel:
     else:
         s = 0.75 * bw
         regions = [
-            _region("tank", ((-d / 2 + x_tank) / 2, 0.0, h), (tank_d - 0.04, w - 0.06)),
-            _region("seat", (cx - 0.13 * bw, 0.0, seat_z), (s, s)),
+            _region(
+                "tank", ((-d / 2 + x_tank) / 2, 0.0, h), (tank_d - 0.04, w - 0.06), overhang=True
+            ),
+            _region("seat", (cx - 0.13 * bw, 0.0, seat_z), (s, s), overhang=True),
         ]
     return _fixed(parts, regions, (cx, 0.0, seat_z))
 
