@@ -32,11 +32,9 @@ def _key(text: str) -> str:
     return re.sub(r"\s+", "", text)
 
 
-SYNONYMS: dict[str, tuple[str, ...]] = {}
+SYNONYMS: dict[str, tuple[str, ...]] = {_key(p): c for p, c in ALFRED.synonyms.items()}
 """Phrasings that do not reduce to a type name by spacing and case alone, keyed as names are
 looked up (lower case, no spaces or articles): the domain table's natural names."""
-for _phrase, _cands in ALFRED.synonyms.items():
-    SYNONYMS[_key(_phrase)] = _cands
 
 
 def _singular(key: str) -> str:

@@ -15,10 +15,9 @@ from collections.abc import Callable
 from typing import Any
 
 from workbench.session.live_items import Status, StatusChanged
+from workbench.session.subscribers import Subscriber, Subscribers
 
 logger = logging.getLogger(__name__)
-
-Subscriber = Callable[[Any], None]
 
 
 class Fanout:
@@ -31,27 +30,17 @@ class Fanout:
 
     def __init__(self, lock: threading.RLock) -> None:
         self._lock = lock
-        self._subscribers: list[Subscriber] = []
+        self._subscribers = Subscribers(lock)
         self._status = Status.IDLE
         self._detail = "starting"
 
     def subscribe(self, fn: Subscriber) -> Callable[[], None]:
         """Call ``fn(item)`` for every published item; returns the function that stops it."""
-        with self._lock:
-            self._subscribers.append(fn)
-
-        def unsubscribe() -> None:
-            with self._lock:
-                if fn in self._subscribers:
-                    self._subscribers.remove(fn)
-
-        return unsubscribe
+        return self._subscribers.add(fn)
 
     def publish(self, item: Any) -> None:
         """Hand ``item`` to every subscriber in turn; one that raises is logged and skipped."""
-        with self._lock:
-            subscribers = list(self._subscribers)
-        for fn in subscribers:
+        for fn in self._subscribers.snapshot():
             try:
                 fn(item)
             except Exception:  # noqa: BLE001 - a broken subscriber must not stop the runner

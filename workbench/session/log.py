@@ -14,8 +14,7 @@ from typing import Any
 
 from workbench.core.events import LIVE_ONLY, Event
 from workbench.core.types import Observation
-
-Subscriber = Callable[[Any], None]
+from workbench.session.subscribers import Subscriber, Subscribers
 
 
 def new_session_id() -> str:
@@ -41,7 +40,7 @@ class SessionLog:
         self._file = open(self.directory / "events.jsonl", "a", encoding="utf-8")  # noqa: SIM115
         self._seq = 0
         self._t0 = time.time()
-        self._subscribers: list[Subscriber] = []
+        self._subscribers = Subscribers(self._lock)
         self._frame_no = 0
         self.events: list[Any] = []
         """The persisted events of this session, in order (kept in memory for exports)."""
@@ -51,15 +50,7 @@ class SessionLog:
         return bool(self._subscribers)
 
     def subscribe(self, fn: Subscriber) -> Callable[[], None]:
-        with self._lock:
-            self._subscribers.append(fn)
-
-        def unsubscribe() -> None:
-            with self._lock:
-                if fn in self._subscribers:
-                    self._subscribers.remove(fn)
-
-        return unsubscribe
+        return self._subscribers.add(fn)
 
     def emit(self, event: Event) -> Event:
         with self._lock:
@@ -71,8 +62,7 @@ class SessionLog:
                     self._file.write(event.model_dump_json() + "\n")
                     self._file.flush()
                 self.events.append(event)
-            subscribers = list(self._subscribers)
-        for fn in subscribers:
+        for fn in self._subscribers.snapshot():
             with contextlib.suppress(Exception):  # a broken subscriber must not stop the run
                 fn(event)
         return event
