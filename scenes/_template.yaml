@@ -102,3 +102,4 @@ objects:                        # required, at least one entry
     weights: [2, 1]             # optional relative odds of the candidates; default uniform
     dirty: false                # starts dirty (cleanable types)
     color: [0.25, 0.45, 0.85]   # optional override of the type's colour
+    optional: false             # optional; true: left out of play when a seed finds no room for it

@@ -11,12 +11,12 @@
 # Layout (metres, x east, y north): a bathtub, a toilet with a paper hanger and a cart on the
 # south wall; a vanity on the north wall (counter over a cabinet and a drawer, a sink with its
 # faucet) with a hand towel holder beside it; a shelf and a garbage can on the east wall; a side
-# table and a towel holder on the west wall.
+# table, a dresser and a towel holder on the west wall.
 
 id: bathroom-v1
 description: >-
   A bathroom with a bathtub, a toilet, a sink with a faucet, a counter over a cabinet and a
-  drawer, a cart, a shelf, a side table, towel holders, a toilet paper hanger and a garbage can.
+  drawer, a cart, a shelf, a side table, a dresser, towel holders, a toilet paper hanger and a garbage can.
 
 rules:
   - You can hold only one object at a time; put it down before picking up another.
@@ -75,6 +75,8 @@ furniture:
   # --- west wall, fronts facing east (+x) -----------------------------------------------------
   - {type: SideTable, id: SideTable_1, position: [0.3, 2.3, 0.0], facing_deg: 0, size: [0.5, 0.5, 0.6],
      color: [0.55, 0.42, 0.3]}
+  - {type: Dresser, id: Dresser_1, position: [0.25, 3.0, 0.0], facing_deg: 0, size: [0.6, 0.45, 0.8],
+     color: [0.6, 0.47, 0.34]}
   - {type: TowelHolder, id: TowelHolder_1, position: [0.05, 1.4, 1.1], facing_deg: 0, size: [0.6, 0.1, 0.08],
      color: [0.75, 0.76, 0.8]}
 
@@ -92,6 +94,6 @@ objects:
   - {type: ToiletPaper, id: ToiletPaper_1, candidates: [ToiletPaperHanger_1]}
   - {type: ToiletPaper, id: ToiletPaper_2, candidates: [Toilet_1, Cart_1, Cabinet_1]}
   - {type: Candle, id: Candle_1, candidates: [Toilet_1, CounterTop_1, Shelf_1]}
-  - {type: Candle, id: Candle_2, candidates: [SideTable_1, Cart_1, Shelf_1]}
-  - {type: TissueBox, id: TissueBox_1, candidates: [CounterTop_1, Toilet_1, SideTable_1]}
+  - {type: Candle, id: Candle_2, candidates: [SideTable_1, Cart_1, Shelf_1, Dresser_1]}
+  - {type: TissueBox, id: TissueBox_1, candidates: [CounterTop_1, Toilet_1, SideTable_1, Dresser_1]}
   - {type: DishSponge, id: DishSponge_1, candidates: [BathtubBasin_1, Cart_1, SinkBasin_1], dirty: true}

@@ -45,9 +45,9 @@ furniture:
   # --- north wall, fronts facing south (-y) ---------------------------------------------------
   - {type: Bed, id: Bed_1, position: [1.3, 3.95, 0.0], facing_deg: -90, size: [1.6, 2.1, 1.1],
      color: [0.3, 0.42, 0.62]}
-  - {type: SideTable, id: SideTable_1, position: [2.45, 4.72, 0.0], facing_deg: -90, size: [0.5, 0.45, 0.6],
+  - {type: SideTable, id: SideTable_1, position: [2.5, 4.695, 0.0], facing_deg: -90, size: [0.6, 0.5, 0.6],
      color: [0.5, 0.34, 0.22]}
-  - {type: DeskLamp, id: DeskLamp_1, position: [2.52, 4.8, 0.6], facing_deg: -90, size: [0.2, 0.2, 0.45],
+  - {type: DeskLamp, id: DeskLamp_1, position: [2.66, 4.83, 0.6], facing_deg: -90, size: [0.2, 0.2, 0.45],
      color: [0.2, 0.2, 0.22]}
   - {type: Dresser, id: Dresser_1, position: [4.0, 4.74, 0.0], facing_deg: -90, size: [1.1, 0.5, 0.85],
      color: [0.62, 0.46, 0.3]}

@@ -33,7 +33,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     from workbench.evals.suites import find_task
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
-    task = find_task(args.task, args.scene) if args.task else None
+    if args.alfred and args.task:
+        raise ConfigError("give --alfred FILE --record N or --task ID, not both")
+    if args.record is not None and not args.alfred:
+        raise ConfigError("--record needs --alfred FILE.jsonl")
+    world = None
+    if args.alfred:
+        task, world = _alfred_task(args)
+    else:
+        task = find_task(args.task, args.scene) if args.task else None
     fewshot = fewshot_from_args(args)
     instruction = (
         args.instruction if args.instruction is not None else (task.instruction if task else None)
@@ -55,12 +63,17 @@ def cmd_run(args: argparse.Namespace) -> int:
     )
     examples = ExampleRetriever.from_config(fewshot).render if fewshot else None
     with stdout_to_stderr():
-        runner = EpisodeRunner(config, session_dir=args.out, examples=examples)
+        runner = EpisodeRunner(config, world=world, session_dir=args.out, examples=examples)
         if not args.quiet:
             runner.log.subscribe(EpisodeProgress())
         result = runner.run()
+    if task is not None and task.layout is not None:
+        result["alfred"] = {k: task.layout[k] for k in ("id", "room", "task_type")}
     if args.json:
         print(json.dumps(result, indent=2))
+    elif task is not None and task.layout is not None and result["goal_conditions"]:
+        for desc, ok in result["goal_conditions"]["conditions"]:
+            say(f"  {'met' if ok else 'NOT met'}: {desc}")
     error = runner.error
     if error is not None:
         # The model refused or failed: the session is written; say why in one line.
@@ -69,6 +82,22 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.json:
         say(f"Session: {result['session_dir']} (transcript.md, session.json)")
     return EXIT_OK if result["success"] else EXIT_FAILED
+
+
+def _alfred_task(args: argparse.Namespace) -> tuple[Any, Any]:
+    """The task and a world of its room for ``--alfred FILE --record N``."""
+    from workbench.evals.alfred import load_records
+    from workbench.evals.alfred_loop import find_record, record_task
+    from workbench.sim import kind_of
+
+    if args.record is None:
+        raise ConfigError("--alfred needs --record ID_OR_INDEX")
+    task = record_task(find_record(load_records(args.alfred), args.record))
+    rooms = kind_of(task.scene).rooms
+    assert rooms is not None and task.layout is not None
+    with stdout_to_stderr():
+        world = rooms().get(task.layout)
+    return task, world
 
 
 def cmd_scenes(args: argparse.Namespace) -> int:
@@ -156,6 +185,10 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--scene", default="kitchen-v1")
     run.add_argument("--instruction", help="what the robot should do")
     run.add_argument("--task", help="a suite task id instead of an instruction (e.g. cool-01)")
+    run.add_argument(
+        "--alfred", metavar="FILE.jsonl", help="run an ALFRED record in its room (with --record)"
+    )
+    run.add_argument("--record", metavar="ID_OR_INDEX", help="which record of --alfred's file")
     run.add_argument("--seed", type=int)
     run.add_argument(
         "--variant", default="socratic", help="socratic, static, no-std, cot or llm-planner"

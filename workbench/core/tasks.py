@@ -20,6 +20,10 @@ class Task:
     expert: tuple = ()
     """The expert subgoal sequence as ``(action, object, receptacle or None)`` triples, where the
     suite has one (it gives the report its Subgoal ACC)."""
+    layout: dict | None = None
+    """The environment the episode's world is built from, where the task brings its own (an
+    ALFRED record's room: ``room``, ``scene_objects``, ``receptacles``, ``sources``); ``None``
+    runs it in the registered scene ``scene`` as it is."""
 
 
 __all__ = ["Task"]

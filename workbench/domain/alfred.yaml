@@ -61,7 +61,8 @@ lamps: >-
 
 # Open surfaces to set things down on, in order of preference.
 surfaces: >-
-  CounterTop DiningTable SideTable CoffeeTable Desk Shelf Dresser
+  CounterTop DiningTable SideTable CoffeeTable Desk Shelf Dresser TVStand Cart Ottoman Bed Sofa
+  ArmChair
 
 # Slicing needs one of these in hand (ALFRED: a held type whose name contains "Knife").
 knives: >-

@@ -1,10 +1,11 @@
-"""``workbench eval plans | suite | compare``."""
+"""``workbench eval plans | suite | alfred | compare``."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from workbench.console import ProgressBar
@@ -100,6 +101,34 @@ def cmd_suite(args: argparse.Namespace) -> int:
     return _gate(report, args)
 
 
+def cmd_alfred(args: argparse.Namespace) -> int:
+    from workbench.evals.alfred import load_records
+    from workbench.evals.alfred_loop import evaluate_alfred, sample
+    from workbench.evals.fewshot import fewshot_from_args
+    from workbench.evals.suite import SuiteEvalConfig
+
+    records = sample(load_records(args.dataset, args.limit), args.sample)
+    cfg = SuiteEvalConfig(
+        suite=f"alfred:{Path(args.dataset).name}",
+        variant=args.variant,
+        model=_model_dict(args),
+        seed=args.seed,
+        inject_rate=args.inject_rate,
+        prompts_dir=args.prompts_dir,
+        sessions_dir=args.sessions,
+        fewshot=fewshot_from_args(args),
+    )
+    report = evaluate_alfred(
+        records,
+        cfg,
+        workers=args.workers,
+        progress=ProgressBar("alfred"),
+        executor=_executor(args),
+    )
+    _emit(report, args)
+    return _gate(report, args)
+
+
 def cmd_compare(args: argparse.Namespace) -> int:
     from workbench.evals.report import compare_table, load_report
 
@@ -158,6 +187,20 @@ def register(sub: Any) -> None:
     su.add_argument("--ray-address")
     _common(su)
     su.set_defaults(func=cmd_suite)
+
+    al = evs.add_parser(
+        "alfred", help="ALFRED records closed-loop, each in its own room (SR, GC by type and room)"
+    )
+    al.add_argument("--dataset", required=True, help="a JSONL file of ALFRED records with rooms")
+    al.add_argument("--limit", type=int, help="the first N records")
+    al.add_argument("--sample", type=int, metavar="N", help="N records spread over the file")
+    al.add_argument("--seed", type=int, default=0, help="added to each record's own seed")
+    al.add_argument("--inject-rate", type=float, default=0.0)
+    al.add_argument("--sessions", metavar="DIR", help="keep every episode's session here")
+    al.add_argument("--executor", choices=["local", "ray"], default="local")
+    al.add_argument("--ray-address")
+    _common(al)
+    al.set_defaults(func=cmd_alfred)
 
     cp = evs.add_parser("compare", help="the difference table of two reports")
     cp.add_argument("a")

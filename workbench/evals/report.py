@@ -10,7 +10,11 @@ from typing import Any
 from workbench.core.errors import ConfigError
 from workbench.evals.alfred import PAPER_TABLE2
 
-HEADLINE = {"plans": ("subgoal_acc", "relaxed_acc"), "suite": ("sr", "gc", "subgoal_acc")}
+HEADLINE = {
+    "plans": ("subgoal_acc", "relaxed_acc"),
+    "suite": ("sr", "gc", "subgoal_acc"),
+    "alfred": ("sr", "gc"),
+}
 """The metrics the regression gate watches, per report kind."""
 
 
@@ -70,9 +74,52 @@ def markdown(report: dict[str, Any]) -> str:
                 f"{row['steps']} | {row['replans']} |"
             )
         lines.append("")
+    elif kind == "alfred":
+        lines += _alfred_markdown(report)
     else:
         lines.append("```json\n" + json.dumps(summary(report), indent=2) + "\n```")
     return "\n".join(lines)
+
+
+def _alfred_markdown(report: dict[str, Any]) -> list[str]:
+    from workbench.evals.alfred_loop import table1
+
+    head = (
+        f"# ALFRED closed loop — variant `{report['variant']}`, inject rate "
+        f"{report.get('inject_rate', 0)}"
+    )
+    lines = [
+        head,
+        "",
+        f"{report['n']} records ({report.get('declined', 0)} declined); SR {_pct(report['sr'])}%, "
+        f"GC {_pct(report['gc'])}%; {report['steps']} steps, {report['replans']} re-plans, "
+        f"{report.get('injected', 0)} failures injected, {report['llm_calls']} LLM calls, "
+        f"{report['tokens']} tokens, {report['wall_s']} s.",
+        "",
+        "Table 1 layout (ALFRED valid seen; the paper's rows are GPT-4o in AI2-THOR):",
+        "",
+        *table1(report),
+        "",
+        "| Room | n | SR | GC | steps | re-plans |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for r, row in report.get("by_room", {}).items():
+        lines.append(
+            f"| {r} | {row['n']} | {_pct(row['sr'])} | {_pct(row['gc'])} | {row['steps']} | "
+            f"{row['replans']} |"
+        )
+    lines += [
+        "",
+        "| Task type | n | SR | GC | steps | re-plans |",
+        "|---|---:|---:|---:|---:|---:|",
+    ]
+    for t, row in report["by_task_type"].items():
+        lines.append(
+            f"| {t} | {row['n']} | {_pct(row['sr'])} | {_pct(row['gc'])} | {row['steps']} | "
+            f"{row['replans']} |"
+        )
+    lines.append("")
+    return lines
 
 
 _DIFF_COLUMNS = (
@@ -128,13 +175,22 @@ def chart(report: dict[str, Any], path: Path) -> None:
         series.append(("Relaxed ACC", [rows[t]["relaxed_acc"] * 100 for t in types]))
         series.append(("paper: Socratic (GPT-4o)", [PAPER_TABLE2.get(t, (0, 0))[1] for t in types]))
         title = f"Plan accuracy by task type ({report['variant']})"
+    elif report.get("kind") == "alfred":
+        rooms = report.get("by_room", {})
+        types = types + list(rooms)
+        rows = {**rows, **rooms}
+        series = [
+            ("SR", [rows[t]["sr"] * 100 for t in types]),
+            ("GC", [rows[t]["gc"] * 100 for t in types]),
+        ]
+        title = f"ALFRED closed loop by task type and room ({report['variant']})"
     else:
         series = [
             ("SR", [rows[t]["sr"] * 100 for t in types]),
             ("GC", [rows[t]["gc"] * 100 for t in types]),
         ]
         title = f"Suite {report.get('suite')} by task type ({report['variant']})"
-    fig, ax = plt.subplots(figsize=(9, 4.2), dpi=110)
+    fig, ax = plt.subplots(figsize=(9 if len(types) < 9 else 12, 4.2), dpi=110)
     width = 0.8 / len(series)
     for k, (label, vals) in enumerate(series):
         xs = [i + (k - (len(series) - 1) / 2) * width for i in range(len(types))]

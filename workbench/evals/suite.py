@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from workbench.console import stdout_to_stderr
-from workbench.core.errors import LLMConfigError
+from workbench.core.errors import ConfigError, LLMConfigError
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
@@ -63,9 +63,6 @@ _WORKER: dict[str, Any] = {}
 def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
     from workbench.session.runner import ModelConfig, build_model
 
-    key = f"world:{scene}"
-    if key not in _WORKER:
-        _WORKER[key] = load_world(scene)
     if "model" not in _WORKER:
         _WORKER["model"] = build_model(ModelConfig(**(cfg.model or {})))
     if "examples" not in _WORKER:
@@ -75,16 +72,60 @@ def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
     return _WORKER
 
 
+def _world(env: dict[str, Any], task: Task) -> Any:
+    """The worker's world for ``task``: the scene's own (reset per task, or built afresh where
+    the kind asks), or a world of the room the task brings (kept while the room is the same)."""
+    kind = kind_of(task.scene)
+    if task.layout is not None:
+        if kind.rooms is None:
+            raise ConfigError(f"scene {task.scene!r} builds no rooms from records")
+        if "rooms" not in env:
+            env["rooms"] = kind.rooms()
+        return env["rooms"].get(task.layout)
+    key = f"world:{task.scene}"
+    if key in env and kind.fresh_per_episode:
+        env[key].close()
+        del env[key]
+    if key not in env:
+        env[key] = load_world(task.scene)
+    return env[key]
+
+
+def _declined(task: Task, reason: str) -> dict[str, Any]:
+    return {
+        "id": task.id,
+        "task_type": task.task_type,
+        "instruction": task.instruction,
+        **_layout_fields(task),
+        "success": False,
+        "gc_satisfied": 0,
+        "gc_total": 1,
+        "steps": 0,
+        "replans": 0,
+        "redos": 0,
+        "llm_calls": 0,
+        "tokens": 0,
+        "cost_usd": None,
+        "cached_calls": 0,
+        "injected": 0,
+        "stop_reason": f"declined: {reason}",
+        "plan_exact": None,
+    }
+
+
+def _layout_fields(task: Task) -> dict[str, Any]:
+    return {"room": task.layout.get("room")} if task.layout is not None else {}
+
+
 def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     """One episode; returns its row for the report."""
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
     env = _setup(cfg, task.scene)
-    key = f"world:{task.scene}"
-    if kind_of(task.scene).fresh_per_episode and env.get("used:" + key):
-        env[key].close()
-        env[key] = load_world(task.scene)
-    env["used:" + key] = True
+    try:
+        world = _world(env, task)
+    except ConfigError as e:  # the record names something this workbench cannot build
+        return _declined(task, str(e))
     ecfg = EpisodeConfig(
         scene=task.scene,
         seed=task.seed + cfg.seed,
@@ -100,7 +141,7 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
         runner = EpisodeRunner(
             ecfg,
-            world=env[key],
+            world=world,
             model=env["model"],
             session_dir=root / task.id,
             examples=env["examples"],
@@ -111,10 +152,11 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     gc = result["goal_conditions"] or {"satisfied": 0, "total": 0}
     expert = getattr(task, "expert", None)
     predicted_v1 = next((e.plan.subgoals for e in runner.log.events if e.kind == "plan"), [])
-    return {
+    row = {
         "id": task.id,
         "task_type": task.task_type,
         "instruction": task.instruction,
+        **_layout_fields(task),
         "success": bool(result["success"]),
         "gc_satisfied": gc["satisfied"],
         "gc_total": gc["total"],
@@ -133,6 +175,11 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
             else None
         ),
     }
+    if task.layout is not None:  # what a reader of one record's episode wants to see
+        row["plan"] = [[s["action"], s["object"], s.get("receptacle")] for s in result["plan"]]
+        row["goal_conditions"] = gc.get("conditions", [])
+        row["final_state"] = result["final_state"]
+    return row
 
 
 def _run_in_worker(args: tuple[Task, SuiteEvalConfig]) -> dict[str, Any]:
@@ -191,7 +238,7 @@ def evaluate_suite(
     return build_suite_report(rows, cfg, time.perf_counter() - t0)
 
 
-def _block(rows: list[dict[str, Any]]) -> dict[str, Any]:
+def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
     total = sum(r["gc_total"] for r in rows)
     exact = [r["plan_exact"] for r in rows if r["plan_exact"] is not None]
     return {
@@ -208,7 +255,7 @@ def build_suite_report(
     rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float
 ) -> dict[str, Any]:
     types = list(dict.fromkeys(r["task_type"] for r in rows))
-    head = _block(rows)
+    head = block(rows)
     return {
         "kind": "suite",
         "suite": cfg.suite,
@@ -217,7 +264,7 @@ def build_suite_report(
         "seed": cfg.seed,
         "inject_rate": cfg.inject_rate,
         **head,
-        "by_task_type": {t: _block([r for r in rows if r["task_type"] == t]) for t in types},
+        "by_task_type": {t: block([r for r in rows if r["task_type"] == t]) for t in types},
         "redos": sum(r["redos"] for r in rows),
         "injected": sum(r["injected"] for r in rows),
         "llm_calls": sum(r["llm_calls"] for r in rows),

@@ -18,6 +18,7 @@ from workbench.sim.failures import FAILURES, FailureKind
 from workbench.sim.kind import SceneEntry, SceneKind
 from workbench.sim.registry import (
     KINDS,
+    ROOMS,
     SCENES,
     SUITES,
     kind_of,
@@ -28,6 +29,7 @@ from workbench.sim.scene_file import scene_path, scenes_dir
 from workbench.sim.viewer import JointInfo, MeshPart, RobotView, Viewable
 
 __all__ = [
+    "ROOMS",
     "FAILURES",
     "KINDS",
     "SCENES",

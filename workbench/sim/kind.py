@@ -49,6 +49,10 @@ class SceneKind:
     """Evaluations build a new world for every episode instead of resetting one (for worlds whose
     physics can carry state from one episode into the next, so that reports do not depend on
     which episodes a worker ran before)."""
+    rooms: Callable[..., Any] | None = None
+    """For tasks that bring their own room (``Task.layout``): ``rooms(width=, height=)`` -> a
+    keeper whose ``get(layout)`` gives a world of that room (not yet reset) and whose ``seed(layout,
+    seed)`` the reset seed; ``None`` when the kind builds no rooms from records."""
 
 
 @dataclass(frozen=True)

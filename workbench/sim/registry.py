@@ -47,6 +47,14 @@ SCENES.register("bedroom-v1", SceneEntry("bedroom-v1", HOUSEHOLD.name))
 SCENES.register("bathroom-v1", SceneEntry("bathroom-v1", HOUSEHOLD.name))
 SCENES.register("tabletop-ur5e-v1", SceneEntry("tabletop-ur5e-v1", TABLETOP.name))
 
+ROOMS: dict[str, str] = {
+    "kitchen": "kitchen-v1",
+    "living_room": "livingroom-v1",
+    "bedroom": "bedroom-v1",
+    "bathroom": "bathroom-v1",
+}
+"""ALFRED's room types and the scene a record's room of that type is built on."""
+
 
 def kind_of(scene_id: str) -> SceneKind:
     """The kind of the registered scene ``scene_id`` (unknown ids raise ``ConfigError``)."""
@@ -93,4 +101,13 @@ def load_world(scene_id: str, *, width: int = 320, height: int = 240, seed: int 
     return world
 
 
-__all__ = ["KINDS", "SCENES", "SUITES", "kind_of", "load_scene_file", "load_world", "register_kind"]
+__all__ = [
+    "KINDS",
+    "ROOMS",
+    "SCENES",
+    "SUITES",
+    "kind_of",
+    "load_scene_file",
+    "load_world",
+    "register_kind",
+]

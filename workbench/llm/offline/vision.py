@@ -146,9 +146,10 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
         return Seen.unreadable(subgoal_text)
     seen = by_type(dets)
     holding, held_seen, believed = read_hand(held_text, dets)
-    surface = next((s for s in af.SURFACES if s in seen), "")
-    base = {"held": holding, "surface": surface}
     o, r, act = sg.object, sg.receptacle, sg.action
+    # somewhere to set things down: never the receptacle the step was putting into
+    surface = next((s for s in af.SURFACES if s in seen and s != r), "")
+    base = {"held": holding, "surface": surface}
     if act == "Put":
         return _look_put(sg, o, r or o, seen, held_seen, believed, base)
     if o not in seen and not (act == "Pickup" and o in holding):

@@ -215,6 +215,8 @@ class ObjectSpec(_Strict):
     """Starts dirty (only meaningful for cleanable types)."""
     color: tuple[Unit, Unit, Unit] | None = None
     """Override of the type's colour."""
+    optional: bool = False
+    """Left out of play (not an error) when a seed finds no room for it in any candidate."""
 
 
 class AgentStartSpec(_Strict):

@@ -141,6 +141,10 @@ class KitchenWorld(BulletWorld):
                     sc.set_pose(oid, spot.position, spot.orientation)
                     st.objects[oid].parent, st.objects[oid].region = ids[k], r.name
                     return
+        if self.scene.objects[oid].spec.optional:  # type: ignore[union-attr]
+            st.objects[oid].active = False
+            sc.park(oid)
+            return
         raise SceneFileError(f"{self.spec.path}: no room for {oid} in any of its candidates {ids}")
 
     def _place_agent(self, rng: np.random.Generator) -> None:
