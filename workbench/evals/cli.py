@@ -140,10 +140,11 @@ def register(sub: Any) -> None:
     pl.add_argument("--limit", type=int)
     pl.add_argument(
         "--knife-habit",
-        choices=("expert", "feasible"),
-        default="expert",
-        help="offline backend: lay the knife down where the ALFRED expert most often does "
-        "(expert, the default here) or only where the simulator accepts a knife (feasible)",
+        choices=("feasible", "expert"),
+        default="feasible",
+        help="offline backend: lay the knife down where the instruction or the slice's place "
+        "allows a knife (feasible, the default) or, opt-in, where the ALFRED expert's "
+        "demonstrations most often put it (expert)",
     )
     _common(pl)
     pl.set_defaults(func=cmd_plans)

@@ -10,13 +10,7 @@ from __future__ import annotations
 
 from workbench.language import affordances as af
 from workbench.language import lexicon as lx
-from workbench.language.mentions import (
-    ADJECTIVES,
-    NUMBER_WORDS,
-    SLICE_NOUNS,
-    Mention,
-    singular,
-)
+from workbench.language.mentions import ADJECTIVES, NUMBER_WORDS, Mention
 from workbench.language.reading import DEST_ROLES, DIRECTIONAL, Reading
 
 _WITH_WORDS = ("with", "containing", "holding", "carrying")
@@ -274,21 +268,6 @@ class ContainerReading(Reading):
                 if k >= 0 and ok_before and ok_after:
                     out.append(o)
                     continue
-            if (
-                o.prep is None
-                and self.is_object(o)
-                and all(w in lx.DETERMINERS or w in ADJECTIVES for w in gap)
-            ):
-                k = o.end
-                while k < len(self.tokens) and singular(self.tokens[k]) in SLICE_NOUNS:
-                    k += 1  # "a potato *slice* in it"
-                tail = self.tokens[k : k + 3]  # "a metal pot, a potato slice in it"
-                if tail[:2] in (["in", "it"], ["on", "it"], ["inside", "it"]) or tail == [
-                    "inside",
-                    "of",
-                    "it",
-                ]:
-                    out.append(o)
             break
         return out
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 from workbench.language import affordances as af
 from workbench.language import lexicon as lx
 from workbench.language.analysis import TaskAnalysis, TaskReading
-from workbench.language.mentions import Mention
+from workbench.language.mentions import Mention, singular
 
 _LIVING_ROOM = lx.words("Sofa ArmChair Ottoman Television CoffeeTable RemoteControl TVStand")
 """Things that place a scene in a living room, where ALFRED's lamps stand on the floor."""
@@ -62,15 +62,19 @@ class ExamineReading(TaskReading):
             and m.type not in af.PICKUPABLE
         )
 
+    def _names_a_kind(self, lp: Mention) -> bool:
+        """ "floor lamp", "reading lamp": a word that is not itself a lamp word says which kind;
+        "lamp light" only names a lamp twice."""
+        words = lp.phrase.split()
+        return len(words) > 1 and any(
+            not set(self.g.lexicon.get(singular(w), ())) & set(af.LAMPS) for w in words
+        )
+
     def _lamp_type(self, lamps: list[Mention]) -> str:
         """A named kind ("floor lamp", "desk lamp"), else where it stands (a lamp on furniture
         is a desk lamp, one in a corner or a living room a floor lamp), else the usual kind."""
         for lp in lamps:
-            if (
-                len(lp.phrase.split()) > 1
-                and lp.candidates[0] in af.LAMPS
-                and lp.phrase != "lamp light"
-            ):
+            if lp.candidates[0] in af.LAMPS and self._names_a_kind(lp):
                 return self.g.best(lp.candidates[0], *af.LAMPS)
         for lp in lamps:
             if "corner" in self.tokens[lp.end : lp.end + 4]:

@@ -86,12 +86,7 @@ def tokenize(text: str) -> list[str]:
     t = re.sub(r"[-/_]", " ", t)
     t = re.sub(r"[.,;:!?()\[\]]+", " , ", t)
     t = re.sub(r"[^a-z0-9, ]", " ", t)
-    words = t.split()
-    # a dropped letter in a short preposition: "o the toilet"
-    return [
-        "on" if w == "o" and k + 1 < len(words) and words[k + 1] in ("the", "a", "an", "top") else w
-        for k, w in enumerate(words)
-    ]
+    return t.split()
 
 
 def edit_distance(a: str, b: str, limit: int = 3) -> int:
@@ -237,8 +232,7 @@ def _known_words() -> frozenset[str]:
     known |= set(
         lx.words("""lit lamp light holding hand hands while also please just will would should can could
         into some all any each every which who what where how up out off away down over around
-        robot you me we us him her then than too very really now let lets go going get make
-        pumps handled""")
+        robot you me we us him her then than too very really now let lets go going get make""")
     )
     return frozenset(known)
 
@@ -335,8 +329,8 @@ def find_mentions(
         hit = None
         for k in range(min(grounder.max_words, n - i), 0, -1):
             words = tokens[i : i + k]
-            if "," in words:
-                continue
+            if "," in words or (words[-1] == "light" and i + k < n and tokens[i + k] in COLOURS):
+                continue  # "light blue" is a shade, not a lamp
             for variant in _variants(words):
                 if variant in grounder.lexicon:
                     hit = (k, variant)
@@ -348,9 +342,6 @@ def find_mentions(
             continue
         k, key = hit
         words = tokens[i : i + k]
-        if key in ("light", "lamp light") and i + k < n and tokens[i + k] in COLOURS:
-            i += k
-            continue
         head = words[0] if len(words) > 2 and words[1] == "of" else words[-1]
         plural = head != singular(head) and head not in lx.NATURALLY_PLURAL
         spans.append((i, i + k, " ".join(words), grounder.lexicon[key], plural))
@@ -400,7 +391,7 @@ def find_mentions(
 
 _TABLE_KINDS = (
     (
-        af.words("small little side end night bedside corner short tiny tiered"),
+        af.words("small little side end night bedside corner short tiny"),
         ("SideTable", "DiningTable", "CoffeeTable"),
     ),
     (

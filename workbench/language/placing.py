@@ -101,15 +101,6 @@ class PlacingReading(StateReading, TaskReading):
                 return f"'{word} {m.phrase}' → two of them"
             if m.plural and m.prep in (None, "with"):
                 return f"'{m.phrase}' is plural → two of them"
-            before = toks[max(0, m.start - 4) : m.start]
-            if "and" in before:  # "the yellow and blue vase"
-                k = before.index("and")
-                if (
-                    k >= 1
-                    and before[k - 1] in ADJECTIVES
-                    and all(w in ADJECTIVES for w in before[k + 1 :])
-                ):
-                    return f"'{' '.join(before[k - 1 :])} {m.phrase}' → two of them"
         bare = [m for m in objs if m.prep is None]
         for k, m in enumerate(bare):
             if any(o.type == m.type and self._indefinite(o) for o in bare[k + 1 :]):
@@ -118,8 +109,6 @@ class PlacingReading(StateReading, TaskReading):
             if w != "all" or toks[j + 1 : j + 2] == ["the"]:
                 return f"'{w}' → two of them"
         for j in range(len(toks) - 2):
-            if toks[j : j + 2] == ["one", "and"] and toks[j + 2] in ("two", "another"):
-                return "'one and two' → two of them"
             if toks[j : j + 3] == ["one", "at", "a"]:
                 return "'one at a time' → two of them"
         return None

@@ -18,9 +18,10 @@ from workbench.language.interpret import TaskAnalysis
 from workbench.language.mentions import Grounder
 
 KNIFE_HABITS: tuple[str, ...] = ("feasible", "expert")
-"""Where the knife is put down after slicing: ``feasible`` only where ALFRED's receptacle rules
-(and the workbench's simulator) accept a knife; ``expert`` as the ALFRED expert most often
-does, which includes the fridge before cooling and closed cupboards that the rules refuse."""
+"""Where the knife is put down after slicing: ``feasible`` (the default everywhere) follows the
+words and only where ALFRED's receptacle rules (and the workbench's simulator) accept a knife;
+``expert`` (opt-in, for plan-accuracy studies) as the ALFRED expert's demonstrations most often
+do, which includes the fridge before cooling and closed cupboards that the rules refuse."""
 
 _EXPERT_RESTS = (
     af.words("CounterTop DiningTable SideTable CoffeeTable Desk SinkBasin GarbageCan Shelf Dresser")
