@@ -118,15 +118,15 @@ def test_knife_habit_decides_only_where_the_knife_is_laid_down(tmp_path) -> None
     data = tmp_path / "one.jsonl"
     data.write_text(json.dumps(record) + "\n")
     out = {}
-    for habit in ("expert", "feasible"):
-        rep = tmp_path / habit
-        p = wb(
-            "eval", "plans", "--dataset", str(data), "--knife-habit", habit, "--report", str(rep)
-        )
+    for habit in ("expert", "feasible", None):
+        rep = tmp_path / str(habit)
+        flag = ["--knife-habit", habit] if habit else []
+        p = wb("eval", "plans", "--dataset", str(data), *flag, "--report", str(rep))
         assert p.returncode == 0, p.stderr[-2000:]
         report = json.loads((rep / "report.json").read_text())
-        assert report["model"]["knife_habit"] == habit
+        assert report["model"]["knife_habit"] == (habit or "feasible")
         out[habit] = report["episodes"][0]
+    assert out[None] == out["feasible"]  # the default follows the words, not the expert's habit
     assert out["expert"]["exact"] and out["expert"]["predicted"] == expert
     assert not out["feasible"]["exact"] and out["feasible"]["relaxed"]
     put_knife = [s for s in out["feasible"]["predicted"] if s[0] == "Put" and s[1] == "Knife"]

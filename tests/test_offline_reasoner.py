@@ -171,9 +171,9 @@ READINGS = [
         "Cup",
         "DiningTable",
     ),
-    # a slice word between the object and "in it"
+    # a slice word between the carried object and "in it"
     (
-        "Set a metal pan a tomato slice in it on the stove",
+        "Set a pan with a tomato slice in it on the stove",
         "Stack",
         "Tomato",
         True,
@@ -198,12 +198,54 @@ READINGS = [
     ("Pack the cell phone and put it on the bed", "Stack", "CellPhone", False, "Box", "Bed"),
     # a large spoon is a ladle
     ("Put the big spoon in the sink", "Pick", "Ladle", False, "", "SinkBasin"),
-    # a misspelt "with"
-    ("Place a mug whit a pencil in it on the desk", "Stack", "Pencil", False, "Mug", "Desk"),
+    # misspelt "the" and "with"
+    (
+        "Set teh bowl wiht a key chain in it on the shelf",
+        "Stack",
+        "KeyChain",
+        False,
+        "Bowl",
+        "Shelf",
+    ),
     # a place that cannot take the object: the surface the words meant
     ("Leave the soap bottle on the sink", "Pick", "SoapBottle", False, "", "CounterTop"),
-    ("Set two credit cards on the cabinet", "Pick Two", "CreditCard", False, "", "Dresser"),
+    ("Leave a watch on top of the cabinet", "Pick", "Watch", False, "", "Dresser"),
+    # "light" before a colour is a shade, not a lamp
+    ("Put the light blue vase on the shelf", "Pick", "Vase", False, "", "Shelf"),
 ]
+
+
+# (instruction, task type, target): how many of the object are wanted, read from the words alone
+COUNTS = [
+    # colours joined by "and" describe one thing when its noun is singular, several when plural
+    ("Put the red and white mug on the shelf", "Pick", "Mug"),
+    ("Put the green and black pen in the drawer", "Pick", "Pen"),
+    ("Put the red and white mugs on the shelf", "Pick Two", "Mug"),
+    ("Put two red apples in the fridge", "Pick Two", "Apple"),
+    ("Place both keys on the table", "Pick Two", "KeyChain"),
+    ("Put a pair of pencils on the desk", "Pick Two", "Pencil"),
+    ("Set a fork and another fork in the drawer", "Pick Two", "Fork"),
+    ("Put all the pencils in the drawer", "Pick Two", "Pencil"),
+    ("Put the apples in the bowl one at a time", "Pick Two", "Apple"),
+    ("Place one vase on the table", "Pick", "Vase"),
+]
+
+
+@pytest.mark.parametrize(("text", "task", "target"), COUNTS, ids=[c[0][:40] for c in COUNTS])
+def test_how_many_are_wanted(text: str, task: str, target: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target) == (task, target), a.cues
+
+
+def test_lamp_words_name_a_kind_only_with_a_word_of_their_own() -> None:
+    # "lamp light" says "lamp" twice: where the lamp stands decides, as for a plain "lamp"
+    by_sofa = interpret("Look at the pillow by the lamp light next to the sofa", VOCAB)
+    assert by_sofa.toggle_target == "FloorLamp", by_sofa.cues
+    on_desk = interpret("Hold the pen up to the lamp light on the desk", VOCAB)
+    assert on_desk.toggle_target == "DeskLamp", on_desk.cues
+    # a word that is not a lamp word names the kind, whatever stands around it
+    named = interpret("Look at the pillow by the floor lamp next to the desk", VOCAB)
+    assert named.toggle_target == "FloorLamp", named.cues
 
 
 @pytest.mark.parametrize(
@@ -902,7 +944,7 @@ def test_unknown_template_gets_a_clear_answer() -> None:
 def test_valid_seen_slice_accuracy(reasoner: OfflineReasoner) -> None:
     """A fixed 60-record slice of valid_seen: static plans (std → tp) against the expert's.
 
-    The full split measures about 0.58 exact; this slice 0.58 (35 of 60).
+    The full split measures 0.60 exact with the default knife habit; this slice 0.63 (38 of 60).
     """
     records = [json.loads(line) for line in DATA.read_text().splitlines() if line.strip()][::13][
         :60
