@@ -58,7 +58,7 @@ furniture:
   - {type: Cabinet, id: Cabinet_1, position: [0.8, 3.69, 0.0], facing_deg: -90, size: [0.6, 0.6, 0.84],
      color: [0.55, 0.42, 0.3], articulation: {joint: revolute, hinge: left}}
   - {type: Drawer, id: Drawer_1, position: [1.5, 3.69, 0.0], facing_deg: -90, size: [0.6, 0.6, 0.84],
-     color: [0.55, 0.42, 0.3], articulation: {joint: prismatic, travel: 0.4, drawer_height: 0.16}}
+     color: [0.55, 0.42, 0.3], articulation: {joint: prismatic, travel: 0.4, drawer_height: 0.3}}
   - {type: Sink, id: Sink_1, position: [2.3, 3.69, 0.0], facing_deg: -90, size: [0.8, 0.62, 0.88],
      color: [0.55, 0.42, 0.3]}
   - {type: SinkBasin, id: SinkBasin_1, position: [2.3, 3.64, 0.66], facing_deg: -90,

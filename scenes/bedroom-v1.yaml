@@ -60,7 +60,7 @@ furniture:
      color: [0.5, 0.35, 0.22], shelves: [0.45, 0.9, 1.3]}
   # --- south wall, fronts facing north (+y) ---------------------------------------------------
   - {type: Drawer, id: Drawer_1, position: [2.3, 0.3, 0.0], facing_deg: 90, size: [0.6, 0.55, 0.75],
-     color: [0.5, 0.36, 0.24], articulation: {joint: prismatic, travel: 0.38, drawer_height: 0.16}}
+     color: [0.5, 0.36, 0.24], articulation: {joint: prismatic, travel: 0.38, drawer_height: 0.24}}
   - {type: Safe, id: Safe_1, position: [3.2, 0.3, 0.0], facing_deg: 90, size: [0.5, 0.5, 0.5],
      color: [0.2, 0.21, 0.23], articulation: {joint: revolute, hinge: left}}
   - {type: GarbageCan, id: GarbageCan_1, position: [4.2, 0.25, 0.0], facing_deg: 90, size: [0.35, 0.35, 0.45],

@@ -68,7 +68,7 @@ furniture:
   - {type: Television, id: Television_1, position: [3.0, 5.37, 0.5], facing_deg: -90, size: [1.0, 0.22, 0.65],
      color: [0.05, 0.05, 0.06]}
   - {type: Drawer, id: Drawer_1, position: [4.45, 5.2, 0.0], facing_deg: -90, size: [0.6, 0.55, 0.75],
-     color: [0.5, 0.36, 0.24], articulation: {joint: prismatic, travel: 0.38, drawer_height: 0.16}}
+     color: [0.5, 0.36, 0.24], articulation: {joint: prismatic, travel: 0.38, drawer_height: 0.24}}
   - {type: GarbageCan, id: GarbageCan_1, position: [5.3, 5.25, 0.0], facing_deg: -90, size: [0.35, 0.35, 0.45],
      color: [0.3, 0.32, 0.35]}
   - {type: DiningTable, id: DiningTable_1, position: [1.9, 4.55, 0.0], facing_deg: -90, size: [1.2, 0.8, 0.76],

@@ -32,6 +32,8 @@ class ObjState:
     """For a sliceable whole: it has been cut (and is parked, replaced by its pieces)."""
     removed: bool = False
     """Taken out of the scene by the ``object_removed`` failure."""
+    open: bool = True
+    """For an openable object (a laptop's lid, a box's flaps): whether it is open."""
 
 
 @dataclass

@@ -402,6 +402,8 @@ class Controller(SceneQueries):
 
     def _open_close(self, sg: Subgoal, on_motion, hooks) -> Outcome:
         typ, opening = sg.object, sg.action == "Open"
+        if rules.is_openable(typ) and rules.is_pickupable(typ):
+            return self._open_close_object(sg, on_motion, hooks)
         if not rules.is_openable(typ) or not self.furniture_of(typ):
             return self._fail(sg, R.NOT_OPENABLE, f"a {typ} cannot be opened or closed")
         inst, mover, fail = self._arrive_at_furniture(sg, on_motion, hooks, clear_of_door=True)
@@ -421,6 +423,33 @@ class Controller(SceneQueries):
                     o.cold, o.hot = True, False
                     self.state.cooled.add(oid)
                     self.state.touched.add(oid)
+        return self._ok(sg, f"{'opened' if opening else 'closed'} {inst}", inst)
+
+    def _open_close_object(self, sg: Subgoal, on_motion, hooks) -> Outcome:
+        """Open or close a laptop or a box: the one in hand, else the nearest one (its lid is
+        a state of the object, not a joint)."""
+        typ, opening = sg.object, sg.action == "Open"
+        st = self.state
+        held = st.held if st.held is not None and st.objects[st.held].type == typ else None
+        inst = held
+        if inst is None:
+            inst = self.nearest(
+                [o for o in self.active_objects(typ)], lambda o: self.object_point(o)
+            )
+            if inst is None:
+                return self._fail(sg, R.NOT_VISIBLE, f"no {typ} is here to {sg.action.lower()}")
+            _, fail = self._arrive_at_object(sg, inst, on_motion, hooks)
+            if fail is None:
+                fail = self._check_object_at_hand(sg, inst)
+            if fail:
+                return fail
+        o = st.objects[inst]
+        if opening and o.open:
+            return self._fail(sg, R.ALREADY_OPEN, f"{inst} is already open", inst)
+        if not opening and not o.open:
+            return self._fail(sg, R.ALREADY_CLOSED, f"{inst} is already closed", inst)
+        o.open = opening
+        st.touched.add(inst)
         return self._ok(sg, f"{'opened' if opening else 'closed'} {inst}", inst)
 
     def swing(self, mover: Mover, fid: str, opening: bool) -> None:

@@ -115,8 +115,10 @@ class SceneQueries:
         z_open = float(origin[2]) + reg.clearance + 0.01
         if z >= z_open - 0.02 or z_open >= cam_h:
             return 0.0, math.inf
+        # the line of sight from the eye to the point passes under the lip at the front: the
+        # eye is at least delta * (eye - z) / (lip - z) away from the point, horizontally
         delta = max(0.0, fur.spec.size[1] / 2 - local_x)
-        return delta * (cam_h - z_open) / (z_open - z), math.inf
+        return delta * (cam_h - z) / (z_open - z), math.inf
 
     def front_of(self, fid: str | None) -> np.ndarray | None:
         if fid is None:

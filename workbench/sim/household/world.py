@@ -136,7 +136,8 @@ class KitchenWorld(BulletWorld):
                 continue
             start = int(rng.integers(len(regs)))
             for r in regs[start:] + regs[:start]:
-                spot = placement.find_spot(sc, st, r, oid, yaw, rng=rng)
+                # in a bin, at the middle of its bottom: where it shows over any of its walls
+                spot = placement.find_spot(sc, st, r, oid, yaw, rng=None if r.walled else rng)
                 if spot is not None:
                     sc.set_pose(oid, spot.position, spot.orientation)
                     st.objects[oid].parent, st.objects[oid].region = ids[k], r.name
@@ -211,6 +212,7 @@ class KitchenWorld(BulletWorld):
                     cold=o.cold if o.type in rules.COOLABLE else None,
                     clean=(not o.dirty) if o.type in rules.CLEANABLE else None,
                     held=o.held,
+                    open=o.open if rules.is_openable(o.type) else None,
                 )
             )
         return out
