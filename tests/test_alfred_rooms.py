@@ -304,3 +304,23 @@ def test_records_by_id_index_and_spread_sample() -> None:
     picked = sample(records, 10)
     assert len(picked) == 10 and len({r.id for r in picked}) == 10
     assert {json.dumps(r.task_type) for r in picked} != {json.dumps(records[0].task_type)}
+
+
+def test_a_laptop_closes_and_opens_as_object_state(rooms: RoomWorlds) -> None:
+    lay = layout(
+        "bedroom",
+        "Examine",
+        scene_objects={"Laptop": 1, "Book": 1},
+        receptacles=["Desk", "DeskLamp"],
+        sources=[["Laptop", "Desk"]],
+        pddl_params={"object_target": "Laptop", "toggle_target": "DeskLamp"},
+    )
+    world = built(rooms, lay)
+    assert not world.execute(sg("Open", "Laptop")).success  # laptops start open
+    out = world.execute(sg("Close", "Laptop"))
+    assert out.success and out.instance
+    state = {s.id: s for s in world.object_states()}
+    assert state[out.instance].open is False
+    assert world.execute(sg("Pickup", "Laptop")).success
+    assert world.execute(sg("Open", "Laptop")).success  # the one in hand
+    assert world.state.objects[out.instance].open

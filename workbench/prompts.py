@@ -19,6 +19,7 @@ it never uses, does not load; rendering with a missing or an unknown variable is
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 import re
@@ -89,7 +90,15 @@ class PromptTemplate:
 
 
 def parse_template(text: str, origin: str = "<text>", path: Path | None = None) -> PromptTemplate:
-    """Parse and validate template text; ``origin`` names it in errors."""
+    """Parse and validate template text; ``origin`` names it in errors.
+
+    Templates are immutable, so the same text is parsed once per process (an evaluation's
+    episodes each load the library)."""
+    return _parse(text, origin, path)
+
+
+@functools.lru_cache(maxsize=256)
+def _parse(text: str, origin: str, path: Path | None) -> PromptTemplate:
     m = _FRONT.match(text.replace("\r\n", "\n"))
     if not m:
         raise PromptError(
