@@ -109,3 +109,99 @@ def test_run_task_from_suite(tmp_path) -> None:
         out["task_id"] == "cool-01"
         and out["goal_conditions"]["satisfied"] == out["goal_conditions"]["total"]
     )
+
+
+ALFRED_FILE = os.path.join(
+    os.path.dirname(__file__), "..", "..", "shared", "data", "alfred", "valid_seen.jsonl"
+)
+needs_alfred = pytest.mark.skipif(not os.path.isfile(ALFRED_FILE), reason="no shared ALFRED data")
+
+
+@needs_alfred
+def test_run_an_alfred_record_in_its_room(tmp_path) -> None:
+    p = wb("run", "--alfred", ALFRED_FILE, "--record", "3", "--json", "--out", str(tmp_path / "s"))
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = json.loads(p.stdout)
+    assert out["alfred"]["room"] == "living_room" and out["alfred"]["task_type"] == "Pick"
+    assert out["goal_conditions"]["satisfied"] == out["goal_conditions"]["total"] == 1
+    assert any(o["type"] == "Vase" and o["parent"] == "CoffeeTable" for o in out["final_state"])
+    # without --json the conditions are listed on stderr
+    p = wb("run", "--alfred", ALFRED_FILE, "--record", "3", "--quiet", "--out", str(tmp_path / "t"))
+    assert "met: a Vase is in a CoffeeTable" in p.stderr
+
+
+@needs_alfred
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--record", "99999"], "out of range"),
+        (["--record", "valid_seen/none#0"], "no record"),
+        ([], "--alfred needs --record"),
+        (["--record", "1", "--task", "cool-01"], "not both"),
+    ],
+)
+def test_bad_alfred_input_exits_2_with_one_line(args, message) -> None:
+    p = wb("run", "--alfred", ALFRED_FILE, *args)
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert message in p.stderr.strip().splitlines()[-1]
+    assert "Traceback" not in p.stderr
+
+
+def test_alfred_file_that_is_not_there_or_broken(tmp_path) -> None:
+    p = wb("run", "--alfred", str(tmp_path / "none.jsonl"), "--record", "0")
+    assert p.returncode == 2 and "dataset not found" in p.stderr
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text('{"id": "x"}\n')
+    p = wb("eval", "alfred", "--dataset", str(bad), "--json")
+    assert p.returncode == 2 and "line 1 is not an ALFRED record" in p.stderr
+    assert "Traceback" not in p.stderr
+    norooms = tmp_path / "noroom.jsonl"
+    norooms.write_text('{"id": "a#0", "task_type": "Pick", "instruction": "Put a mug away"}\n')
+    p = wb("run", "--alfred", str(norooms), "--record", "0")
+    assert p.returncode == 2 and "no room type" in p.stderr
+
+
+@needs_alfred
+def test_eval_alfred_json_has_rooms_and_task_types(tmp_path) -> None:
+    p = wb(
+        "eval",
+        "alfred",
+        "--dataset",
+        ALFRED_FILE,
+        "--sample",
+        "8",
+        "--workers",
+        "2",
+        "--json",
+        "--report",
+        str(tmp_path / "r"),
+        timeout=600,
+    )
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = json.loads(p.stdout)
+    assert out["n"] == 8 and out["kind"] == "alfred"
+    assert 0.0 <= out["gc"] <= 1.0 and 0.0 <= out["sr"] <= 1.0
+    assert set(out["by_room"]) <= {"kitchen", "living_room", "bedroom", "bathroom"}
+    assert sum(b["n"] for b in out["by_room"].values()) == 8
+    assert sum(b["n"] for b in out["by_task_type"].values()) == 8
+    for block in (*out["by_room"].values(), *out["by_task_type"].values()):
+        assert {"n", "sr", "gc"} <= set(block)
+    report = json.loads((tmp_path / "r" / "report.json").read_text())
+    ep = report["episodes"][0]
+    for key in (
+        "id",
+        "instruction",
+        "room",
+        "plan",
+        "steps",
+        "replans",
+        "success",
+        "gc_satisfied",
+        "gc_total",
+        "goal_conditions",
+        "final_state",
+    ):
+        assert key in ep
+    md = (tmp_path / "r" / "report.md").read_text()
+    assert "Socratic Planner" in md and "18.78" in md and "| Room |" in md
+    assert (tmp_path / "r" / "by_task_type.png").stat().st_size > 10_000

@@ -197,6 +197,9 @@ def chart(report: dict[str, Any], path: Path) -> None:
         bars = ax.bar(xs, vals, width, label=label)
         ax.bar_label(bars, fmt="%.0f", fontsize=7, padding=1)
     ax.set_xticks(range(len(types)), types)
+    if report.get("kind") == "alfred" and report.get("by_room"):
+        split = len(report["by_task_type"]) - 0.5  # task types on the left, rooms on the right
+        ax.axvline(split, color="grey", linewidth=0.8, linestyle="--")
     ax.set_ylim(0, 110)
     ax.set_ylabel("%")
     ax.set_title(title)
