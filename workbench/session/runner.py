@@ -197,6 +197,8 @@ class EpisodeRunner:
                 "(run it with `workbench run|eval ... --variant llm-planner [--shots N]`)"
             )
         self.examples = examples
+        if config.seed < 0:
+            raise ConfigError(f"bad seed {config.seed}: a seed is a whole number from 0")
         self.injections = [parse_injection(s) for s in config.inject]
         self.prompts = PromptLibrary(config.prompts_dir)
         self.prompts.validate_all()
@@ -230,12 +232,16 @@ class EpisodeRunner:
         from workbench.sim import FAILURES
 
         for kind, _ in self.injections:
-            FAILURES.check(kind)
-            if kind not in world.failure_kinds():
+            if kind in world.failure_kinds():
+                continue
+            has = ", ".join(world.failure_kinds()) or "none"
+            if kind not in FAILURES:
                 raise ConfigError(
-                    f"failure kind {kind!r} does not apply to scene {world.scene_id!r} "
-                    f"(it has: {', '.join(world.failure_kinds())})"
+                    f"unknown failure kind {kind!r} (scene {world.scene_id} has: {has})"
                 )
+            raise ConfigError(
+                f"failure kind {kind!r} does not apply to scene {world.scene_id!r} (it has: {has})"
+            )
 
     @property
     def session_dir(self) -> Path:

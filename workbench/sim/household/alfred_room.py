@@ -30,29 +30,15 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.core.errors import ConfigError
+from workbench.domain import ALFRED
 from workbench.sim.household import rules, schema
 from workbench.sim.household.assets import OBJECT_BUILDERS
 from workbench.sim.household.schema import SceneSpec
 from workbench.sim.scene_file import read_scene_data, scene_path
 
-HOLDERS = (
-    "CounterTop",
-    "DiningTable",
-    "SideTable",
-    "Desk",
-    "CoffeeTable",
-    "Dresser",
-    "Shelf",
-    "TVStand",
-    "Cart",
-    "Bed",
-    "Sofa",
-    "ArmChair",
-    "Ottoman",
-    "Cabinet",
-    "Drawer",
-)
-"""Where a type goes when the room's scene file does not say: the first that accepts it."""
+HOLDERS = (*ALFRED.surfaces, "Cabinet", "Drawer")
+"""Where a type goes when the room's scene file does not say: the first that accepts it (open
+surfaces first, in the domain's order of preference)."""
 
 SOURCE_ODDS = 1e6
 """A source's odds against each other candidate (tried only when the source has no room)."""
