@@ -12,11 +12,11 @@ from __future__ import annotations
 import argparse
 import time
 
-from workbench.evals.alfred import load_records
 from workbench.evals.fewshot import default_alfred_dir
 from workbench.evals.plans import PlanEvalConfig, evaluate_plans
 from workbench.evals.suite import SuiteEvalConfig, evaluate_suite
 from workbench.evals.suites import suite_tasks
+from workbench.session.alfred_records import load_records
 
 
 def main() -> None:

@@ -15,9 +15,9 @@ from sim_support import sg
 
 from workbench.core.errors import ConfigError
 from workbench.core.types import Goal
-from workbench.evals.alfred import load_records
-from workbench.evals.alfred_loop import find_record, record_task, sample
+from workbench.evals.alfred_loop import sample
 from workbench.evals.suite import SuiteEvalConfig, run_task
+from workbench.session.alfred_records import find_record, load_records, record_task
 from workbench.sim import ROOMS
 from workbench.sim.household.alfred_room import (
     RoomLayout,

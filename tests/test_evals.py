@@ -12,7 +12,6 @@ from pathlib import Path
 import pytest
 
 from workbench.core.errors import ConfigError
-from workbench.evals.alfred import AlfredRecord, load_records
 from workbench.evals.fewshot import (
     ExampleRetriever,
     FewShotConfig,
@@ -22,6 +21,7 @@ from workbench.evals.fewshot import (
 )
 from workbench.evals.plans import PlanEvalConfig, evaluate_plans
 from workbench.evals.report import compare_table, load_report, regressions, summary, write_report
+from workbench.session.alfred_records import AlfredRecord, load_records
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = default_alfred_dir()

@@ -86,17 +86,18 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def _alfred_task(args: argparse.Namespace) -> tuple[Any, Any]:
     """The task and a world of its room for ``--alfred FILE --record N``."""
-    from workbench.evals.alfred import load_records
-    from workbench.evals.alfred_loop import find_record, record_task
-    from workbench.sim import kind_of
+    from workbench.session.alfred_records import (
+        find_record,
+        load_records,
+        record_task,
+        record_world,
+    )
 
     if args.record is None:
         raise ConfigError("--alfred needs --record ID_OR_INDEX")
     task = record_task(find_record(load_records(args.alfred), args.record))
-    rooms = kind_of(task.scene).rooms
-    assert rooms is not None and task.layout is not None
     with stdout_to_stderr():
-        world = rooms().get(task.layout)
+        world = record_world(task)
     return task, world
 
 

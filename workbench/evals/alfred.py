@@ -1,19 +1,10 @@
 """ALFRED-format records and ALFRED's object vocabulary, for plan-accuracy evaluation.
 
-A record is one JSON object per line with at least ``id``, ``task_type``, ``instruction`` and
-``expert_subgoals`` (``[action, object, receptacle or null]`` triples); the shared ALFRED files
-and any file in the same format load here.
+The records themselves are read by :mod:`workbench.session.alfred_records`.
 """
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-from typing import Any
-
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
-
-from workbench.core.errors import ConfigError
 from workbench.core.types import HOUSEHOLD_ACTIONS, Vocabulary
 
 ALFRED_OBJECTS: tuple[str, ...] = (
@@ -160,38 +151,6 @@ ALFRED_RULES = (
 )
 
 
-class AlfredRecord(BaseModel):
-    model_config = ConfigDict(extra="allow")
-    id: str
-    task_type: str
-    instruction: str
-    expert_subgoals: list[list[Any]] = Field(default_factory=list)
-    pddl_params: dict[str, Any] = Field(default_factory=dict)
-
-
-def load_records(path: Path | str, limit: int | None = None) -> list[AlfredRecord]:
-    """Read a JSONL file of ALFRED-format records; a bad line is an error naming its number."""
-    path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"dataset not found: {path}")
-    out: list[AlfredRecord] = []
-    with path.open(encoding="utf-8") as f:
-        for n, line in enumerate(f, 1):
-            if not line.strip():
-                continue
-            try:
-                out.append(AlfredRecord.model_validate(json.loads(line)))
-            except (json.JSONDecodeError, ValidationError) as e:
-                raise ConfigError(
-                    f"{path}: line {n} is not an ALFRED record ({e.__class__.__name__})"
-                ) from None
-            if limit is not None and len(out) >= limit:
-                break
-    if not out:
-        raise ConfigError(f"{path}: no records")
-    return out
-
-
 def alfred_vocabulary() -> Vocabulary:
     """The vocabulary the planner gets for ALFRED records: every ALFRED type."""
     return Vocabulary(
@@ -200,3 +159,12 @@ def alfred_vocabulary() -> Vocabulary:
         object_types=sorted(ALFRED_OBJECTS),
         rules=ALFRED_RULES,
     )
+
+
+__all__ = [
+    "ALFRED_OBJECTS",
+    "ALFRED_RULES",
+    "PAPER_TABLE2",
+    "TASK_TYPES",
+    "alfred_vocabulary",
+]

@@ -1,10 +1,9 @@
 """``eval alfred``: real ALFRED instructions through the whole loop, each in its own room.
 
-Each record becomes a :class:`~workbench.core.tasks.Task`: its instruction, its goal from
-``pddl_params`` (scored by the simulator's ALFRED goal conditions, :mod:`workbench.sim.goals`),
-and its room (``room``, ``scene_objects``, ``receptacles``, ``sources``) as the task's layout, from
-which the household kind builds the world (:mod:`workbench.sim.household.alfred_room`). The
-planner is given the instruction and the world's vocabulary, never these fields.
+Each record becomes a :class:`~workbench.core.tasks.Task`
+(:func:`workbench.session.alfred_records.record_task`): its instruction, its goal from
+``pddl_params`` and its room as the task's layout, from which the household kind builds the
+world. The planner is given the instruction and the world's vocabulary, never these fields.
 
 The report is a suite report (``kind: alfred``) with SR/GC by task type and by room, and every
 episode's plan, goal conditions and final state; its Markdown is laid out as the paper's Table 1.
@@ -18,8 +17,6 @@ from typing import Any
 
 from workbench.core.errors import ConfigError
 from workbench.core.tasks import Task
-from workbench.core.types import Goal
-from workbench.evals.alfred import AlfredRecord
 from workbench.evals.suite import (
     Executor,
     Progress,
@@ -28,18 +25,8 @@ from workbench.evals.suite import (
     build_suite_report,
     run_local,
 )
-from workbench.sim import ROOMS, kind_of
-
-LAYOUT_FIELDS = (
-    "id",
-    "room",
-    "task_type",
-    "scene_objects",
-    "receptacles",
-    "sources",
-    "pddl_params",
-)
-"""What the world is built from (the environment; the planner sees none of it)."""
+from workbench.session.alfred_records import AlfredRecord, record_task
+from workbench.sim import ROOMS
 
 PAPER_TABLE1 = {
     "llm-planner": ("LLM-Planner (few-shot)", 13.53, 28.28),
@@ -47,41 +34,6 @@ PAPER_TABLE1 = {
     "socratic": ("Socratic Planner", 18.78, 32.20),
 }
 """The paper's Table 1, ALFRED valid seen: variant -> (row name, SR %, GC %)."""
-
-
-def record_task(rec: AlfredRecord) -> Task:
-    """The closed-loop task of one record (declined with a one-line reason if it has no room)."""
-    extra = rec.model_extra or {}
-    room = extra.get("room")
-    if room not in ROOMS:
-        raise ConfigError(
-            f"record {rec.id}: no room type (field 'room' is {room!r}; "
-            f"one of {', '.join(ROOMS)} is needed)"
-        )
-    scene = ROOMS[room]
-    p = rec.pddl_params
-    goal = Goal(
-        task_type=rec.task_type,
-        object_target=str(p.get("object_target") or ""),
-        parent_target=str(p.get("parent_target") or ""),
-        mrecep_target=str(p.get("mrecep_target") or ""),
-        toggle_target=str(p.get("toggle_target") or ""),
-        object_sliced=bool(p.get("object_sliced")),
-    )
-    data = rec.model_dump()
-    layout = {k: data[k] for k in LAYOUT_FIELDS if k in data} | {"scene": scene}
-    rooms = kind_of(scene).rooms
-    seed = rooms.seed(layout, 0) if rooms is not None else 0
-    return Task(
-        id=rec.id,
-        task_type=rec.task_type,
-        instruction=rec.instruction,
-        goal=goal,
-        seed=seed,
-        scene=scene,
-        expert=tuple(tuple(x) for x in rec.expert_subgoals),
-        layout=layout,
-    )
 
 
 def alfred_tasks(records: Sequence[AlfredRecord]) -> list[Task]:
@@ -95,19 +47,6 @@ def sample(records: Sequence[AlfredRecord], n: int | None) -> list[AlfredRecord]
     if n <= 0:
         raise ConfigError("--sample must be at least 1")
     return [records[(i * len(records)) // n] for i in range(n)]
-
-
-def find_record(records: Sequence[AlfredRecord], key: str) -> AlfredRecord:
-    """A record by its id or its 0-based index in the file."""
-    if key.strip().lstrip("-").isdigit():
-        i = int(key)
-        if not 0 <= i < len(records):
-            raise ConfigError(f"record index {i} is out of range (the file has {len(records)})")
-        return records[i]
-    for r in records:
-        if r.id == key:
-            return r
-    raise ConfigError(f"no record {key!r} (give an id or a 0-based index)")
 
 
 def evaluate_alfred(
@@ -157,12 +96,9 @@ def table1(report: dict[str, Any]) -> list[str]:
 
 
 __all__ = [
-    "LAYOUT_FIELDS",
     "PAPER_TABLE1",
     "alfred_tasks",
     "evaluate_alfred",
-    "find_record",
-    "record_task",
     "sample",
     "table1",
 ]

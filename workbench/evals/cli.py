@@ -44,9 +44,9 @@ def _model_dict(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def cmd_plans(args: argparse.Namespace) -> int:
-    from workbench.evals.alfred import load_records
     from workbench.evals.fewshot import fewshot_from_args
     from workbench.evals.plans import PlanEvalConfig, evaluate_plans
+    from workbench.session.alfred_records import load_records
 
     records = load_records(args.dataset, args.limit)
     model = _model_dict(args)
@@ -102,10 +102,10 @@ def cmd_suite(args: argparse.Namespace) -> int:
 
 
 def cmd_alfred(args: argparse.Namespace) -> int:
-    from workbench.evals.alfred import load_records
     from workbench.evals.alfred_loop import evaluate_alfred, sample
     from workbench.evals.fewshot import fewshot_from_args
     from workbench.evals.suite import SuiteEvalConfig
+    from workbench.session.alfred_records import load_records
 
     records = sample(load_records(args.dataset, args.limit), args.sample)
     cfg = SuiteEvalConfig(

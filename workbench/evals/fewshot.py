@@ -30,7 +30,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from workbench.core.errors import ConfigError
-from workbench.evals.alfred import AlfredRecord, load_records
+from workbench.session.alfred_records import AlfredRecord, load_records
 
 POOL_FILE = "train_llm_planner_100.jsonl"
 RETRIEVERS = ("minilm", "tfidf")

@@ -18,7 +18,7 @@ from typing import Any
 from workbench.core.errors import LLMConfigError, LLMError, PlanParseError
 from workbench.core.events import LLMResponse
 from workbench.core.types import Subgoal, Vocabulary
-from workbench.evals.alfred import TASK_TYPES, AlfredRecord, alfred_vocabulary
+from workbench.evals.alfred import TASK_TYPES, alfred_vocabulary
 from workbench.evals.fewshot import ExampleRetriever, FewShotConfig, check_fewshot
 from workbench.evals.metrics import (
     as_triples,
@@ -32,6 +32,7 @@ from workbench.llm.pricing import sum_costs
 from workbench.planner.loop import ExamplesProvider, SocraticLoop, StepView
 from workbench.planner.variants import VARIANTS
 from workbench.prompts import PromptLibrary
+from workbench.session.alfred_records import AlfredRecord
 
 
 class _VocabularyOnly:
