@@ -10,7 +10,9 @@ waits on a chat model.
 
 The mental model:
 
-- the world is built once per scene and reset by seed at the start of every episode;
+- the world is built once per scene and reset by seed at the start of every episode; picking
+  an ALFRED record (:meth:`~LiveSession.pick_record`) builds that record's room instead, reset
+  by the record's seed, and a Plan of the record's instruction is scored by the record's goal;
 - each Plan opens a new episode (an :class:`~workbench.session.runner.EpisodeRunner` with its
   own session directory); Step and Run execute its subgoals; Reset ends it;
 - subscribers receive every event of the current episode (including the live-only
@@ -36,6 +38,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from workbench.core.errors import ConfigError
+from workbench.session.alfred_records import AlfredRecord, load_records, record_task
 from workbench.session.live_commands import (
     Controls,
     check_backend,
@@ -83,6 +86,15 @@ class LiveSession:
         )
         self._thread: threading.Thread | None = None
         self._ready = threading.Event()
+        self.alfred_records: list[AlfredRecord] = []
+        """The records of ``config.alfred`` (empty when there is none or it cannot be read)."""
+        self.alfred_error: str | None = None
+        """Why ``config.alfred`` could not be read, in one line (the session runs without it)."""
+        if self.config.alfred:
+            try:
+                self.alfred_records = load_records(self.config.alfred)
+            except ConfigError as e:
+                self.alfred_error = str(e)
 
     # -- lifecycle -------------------------------------------------------------------------
     def start(self) -> LiveSession:
@@ -156,6 +168,12 @@ class LiveSession:
     @property
     def last_world(self) -> WorldShown | None:
         return self._driver.host.last_world
+
+    @property
+    def record(self) -> str | None:
+        """The id of the ALFRED record whose room is loaded, if one is."""
+        task = self._driver.host.task
+        return task.id if task is not None else None
 
     @property
     def episode(self) -> EpisodeOpened | None:
@@ -241,6 +259,26 @@ class LiveSession:
         if scene not in known:
             raise CommandRefused(f"unknown scene {scene!r} (known: {', '.join(known)})")
         self._controls.put("scene", scene)
+
+    def pick_record(self, index: int) -> None:
+        """Build the room of ALFRED record ``index`` of ``config.alfred`` (the open episode ends).
+
+        The record's instruction is for the caller to offer (the Run panel fills its box with
+        it); a Plan of that instruction is scored by the record's goal.
+        """
+        check_can_change(self.status, self._controls.plan_pending, "record")
+        records = self.alfred_records
+        if not records:
+            raise CommandRefused(self.alfred_error or "no ALFRED records (serve --alfred FILE)")
+        if not 0 <= index < len(records):
+            raise CommandRefused(
+                f"record index {index} is out of range (the file has {len(records)})"
+            )
+        try:
+            task = record_task(records[index])
+        except ConfigError as e:
+            raise CommandRefused(str(e)) from None
+        self._controls.put("record", task)
 
     def set_backend(self, model: ModelConfig) -> None:
         """Use another chat model from the next Plan on (the key comes from the environment)."""

@@ -3,10 +3,10 @@
 :class:`EpisodeDriver` takes commands off the queue of :class:`~.live_commands.Controls` one
 at a time and carries them out: it opens an :class:`~workbench.session.runner.EpisodeRunner`
 per Plan, executes its subgoals on Step and Run, and ends it on Reset, a new Plan, a scene
-change or shutdown. With the :class:`~.live_world.WorldHost` it owns, it is the only code that
-touches the world (pybullet) or waits on a chat model; it reports everything through the
-session's :class:`~.live_fanout.Fanout`: the episode's events (motion paced to the speed), the
-session's own items and the status.
+change, a picked ALFRED record or shutdown. With the :class:`~.live_world.WorldHost` it owns,
+it is the only code that touches the world (pybullet) or waits on a chat model; it reports
+everything through the session's :class:`~.live_fanout.Fanout`: the episode's events (motion
+paced to the speed), the session's own items and the status.
 """
 
 from __future__ import annotations
@@ -185,10 +185,17 @@ class EpisodeDriver:
         self._controls.cancel.clear()
         self.host.apply_chunk_delay()
         cfg = self.config
+        task = self.host.task
+        # A picked record's goal scores the episode while its instruction is the one planned;
+        # the planner is given the instruction only, as for any typed instruction.
+        if task is not None and " ".join(task.instruction.split()) != instruction:
+            task = None
         episode = EpisodeConfig(
             scene=self.host.scene,
-            seed=cfg.seed,
+            seed=self.host.seed,
             instruction=instruction,
+            task_id=task.id if task is not None else None,
+            goal=task.goal if task is not None else None,
             variant=cfg.variant,
             model=self.host.model_config,
             inject=list(self._pending_injections),
@@ -312,7 +319,7 @@ class EpisodeDriver:
         self._runner = None
         self._controls.cancel.clear()
         if self.host.world is not None:
-            self.host.world.reset(self.config.seed)
+            self.host.world.reset(self.host.seed)
             self.host.show(reset=True)
         self._set_status(Status.IDLE, "reset")
 
@@ -334,6 +341,12 @@ class EpisodeDriver:
         self._finish_episode("the scene was changed")
         self._runner = None
         self.host.load_scene(cmd.arg)
+
+    def _on_record(self, cmd: Command) -> None:
+        self._mode = "idle"
+        self._finish_episode("an ALFRED record was picked")
+        self._runner = None
+        self.host.load_record(cmd.arg)
 
     def _on_backend(self, cmd: Command) -> None:
         cfg: ModelConfig = cmd.arg

@@ -82,6 +82,9 @@ class SceneLoaded:
     """Whatever the world offers for drawing (see :func:`scene_geometry`), or ``None``."""
     failures: tuple[str, ...] = ()
     """The failure kinds that apply in this scene (for the Inject dropdown)."""
+    record: str | None = None
+    """The ALFRED record whose room this world is (its id), or ``None`` for the scene as
+    registered."""
     kind: str = "scene"
 
 
@@ -128,6 +131,9 @@ class LiveConfig:
     height: int = 240
     max_replans: int = 8
     max_retries: int = 2
+    alfred: str | None = None
+    """An ALFRED-format JSONL file whose records the browser offers to pick (room, instruction
+    and goal); ``None`` offers none."""
 
 
 def scene_geometry(world: Viewable) -> SceneGeometry:

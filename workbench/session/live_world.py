@@ -1,6 +1,7 @@
 """The world and the chat model of a live session, as its runner thread holds them.
 
-:class:`WorldHost` builds a scene (the world once per scene, reset by seed), shows it (the 3D
+:class:`WorldHost` builds a scene (the world once per scene, reset by seed) or the room of an
+ALFRED record (reset by the record's seed), shows it (the 3D
 parts, the camera frame and the wrist view as a :class:`WorldShown`), and builds, paces and
 replaces the chat model. It is used only from the runner thread (:mod:`.live_driver`), apart
 from :meth:`WorldHost.apply_chunk_delay`, which only sets a number on the model.
@@ -13,6 +14,8 @@ from collections.abc import Callable
 from typing import Any
 
 from workbench.core.errors import WorkbenchError
+from workbench.core.tasks import Task
+from workbench.session.alfred_records import record_world
 from workbench.session.live_commands import Controls
 from workbench.session.live_fanout import Fanout
 from workbench.session.live_items import (
@@ -67,6 +70,8 @@ class WorldHost:
         self.world: Any = None
         self.model: Any = None
         self.scene = config.scene
+        self.task: Task | None = None
+        """The ALFRED record's task whose room the world is, if one was picked."""
         self.model_config = config.model
         self.failures: tuple[str, ...] = ()
         """The failure kinds of the current scene (set when its world is built)."""
@@ -74,14 +79,30 @@ class WorldHost:
         """The current world's geometry (set when the scene is loaded)."""
         self.last_world: WorldShown | None = None
 
+    @property
+    def seed(self) -> int:
+        """The seed the world is reset with: the record's when a record's room is loaded."""
+        return self.task.seed if self.task is not None else self.config.seed
+
     def load_scene(self, scene: str) -> bool:
         """Build ``scene``, reset it by seed and show it; on failure the old world stays."""
-        self._fanout.set_status(Status.IDLE, f"loading {scene}")
+        return self._load(scene, None, lambda: self._world_factory(scene, self.config))
+
+    def load_record(self, task: Task) -> bool:
+        """Build the room of an ALFRED record's task, reset it with the task's seed, show it."""
+        cfg = self.config
+        return self._load(
+            task.scene, task, lambda: record_world(task, width=cfg.width, height=cfg.height)
+        )
+
+    def _load(self, scene: str, task: Task | None, build: Callable[[], Any]) -> bool:
+        what = f"record {task.id}" if task is not None else f"scene {scene}"
+        self._fanout.set_status(Status.IDLE, f"loading {what}")
         old = self.world
         try:
-            world = self._world_factory(scene, self.config)
+            world = build()
         except WorkbenchError as e:
-            self._notify(f"cannot load scene {scene}: {e}", "error")
+            self._notify(f"cannot load {what}: {e}", "error")
             self._fanout.set_status(
                 Status.IDLE, "no scene loaded" if old is None else f"still on {self.scene}"
             )
@@ -90,12 +111,14 @@ class WorldHost:
             old.close()
         self.world = world
         self.scene = scene
+        self.task = task
+        world.reset(self.seed)
         self.geometry = scene_geometry(world)
         self.failures = tuple(world.failure_kinds())
-        self._fanout.publish(SceneLoaded(scene, self.geometry, self.failures))
-        world.reset(self.config.seed)
+        record = task.id if task is not None else None
+        self._fanout.publish(SceneLoaded(scene, self.geometry, self.failures, record))
         self.show(reset=True)
-        self._fanout.set_status(Status.IDLE, f"{scene} loaded")
+        self._fanout.set_status(Status.IDLE, f"{what} loaded")
         return True
 
     def show(self, reset: bool = True, frame: bool = True) -> None:

@@ -73,6 +73,7 @@ class WorkbenchApp:
         if live.geometry is not None:
             item = _Replay("scene", live.scene, live.geometry)
             item.failures = live.failures
+            item.record = live.record
             self._inbox.put(item)
         if live.last_world is not None:
             self._inbox.put(live.last_world)
@@ -224,6 +225,7 @@ class WorkbenchApp:
             return
         if kind == "episode":
             self.reasoning.handle(it)
+            self.run_panel.handle(it)
             self.sessions.refresh()
             return
         seq = getattr(it, "seq", 0)
@@ -268,6 +270,7 @@ class _Replay:
     def __init__(self, kind: str, a: Any, b: Any) -> None:
         self.kind = "barrier" if kind == "barrier" else kind
         self.failures: tuple[str, ...] = ()
+        self.record: str | None = None
         if kind == "scene":
             self.scene, self.geometry = a, b
         elif kind == "status":

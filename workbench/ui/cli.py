@@ -1,4 +1,8 @@
-"""``workbench serve``: the browser workbench on the offline reasoner by default."""
+"""``workbench serve``: the browser workbench on the offline reasoner by default.
+
+``--alfred FILE.jsonl`` adds the Run panel's ALFRED picker; a file that cannot be read is one
+line on stderr, and the workbench serves without the picker.
+"""
 
 from __future__ import annotations
 
@@ -24,10 +28,13 @@ def cmd_serve(args: argparse.Namespace) -> int:
         sessions_root=Path(args.sessions_dir) if args.sessions_dir else None,
         prompts_dir=args.prompts_dir,
         speed=args.speed,
+        alfred=args.alfred,
     )
     stop = threading.Event()
     with stdout_to_stderr():
         live = LiveSession(config)
+        if live.alfred_error is not None:
+            say(f"error: --alfred: {live.alfred_error} (serving without the ALFRED picker)")
         app = WorkbenchApp(live, host=args.host, port=args.port)
         live.start()
         live.wait_ready(120)
@@ -72,5 +79,10 @@ def register(subparsers: Any) -> None:
     p.add_argument("--speed", type=float, default=1.0, help="pace of the run (10 = no pauses)")
     p.add_argument("--sessions-dir", help="where sessions are written (default: sessions/)")
     p.add_argument("--prompts-dir", help="the prompt templates to use and edit (default: prompts/)")
+    p.add_argument(
+        "--alfred",
+        metavar="FILE.jsonl",
+        help="ALFRED-format records to pick from in the Run panel (each builds its room)",
+    )
     add_model_args(p)
     p.set_defaults(func=cmd_serve)

@@ -1,5 +1,8 @@
 """The Run panel: scene and backend, the instruction, the loop's buttons, speed, injection, status.
 
+With ``serve --alfred FILE`` it also holds the ALFRED picker (:mod:`workbench.ui.alfred_picker`),
+and after an episode with a goal it lists the goal's conditions, each met or not.
+
 Its callbacks only turn a click into a :class:`~workbench.session.live.LiveSession` command; a
 refused command becomes a notification for the person who clicked.
 """
@@ -13,6 +16,7 @@ from typing import Any
 from workbench.core.errors import WorkbenchError
 from workbench.session.live import BUSY, LiveSession, Status
 from workbench.session.runner import ModelConfig
+from workbench.ui.alfred_picker import AlfredPicker
 from workbench.ui.text import escape
 
 DEFAULT_INSTRUCTION = "Put a chilled apple slice on the dining table"
@@ -47,6 +51,10 @@ class RunPanel:
         )
         self.model = gui.add_text("Model", cfg.model or "", hint="the model name at that endpoint")
         self.key_note = gui.add_markdown(self._key_note())
+        self.alfred: AlfredPicker | None = None
+        """The ALFRED picker, when the session was given a records file."""
+        if live.config.alfred:
+            self.alfred = AlfredPicker(gui, live, notify, self._fill_instruction)
         self.instruction = gui.add_text(
             "Instruction", DEFAULT_INSTRUCTION, hint="what the robot should do, in plain English"
         )
@@ -58,6 +66,8 @@ class RunPanel:
         self.status = gui.add_text("Status", live.status.value, disabled=True)
         self.progress = gui.add_progress_bar(0.0, animated=False)
         self.detail = gui.add_markdown(escape(live.detail))
+        self.goal = gui.add_markdown("", visible=False)
+        """The goal conditions of the last finished episode that had a goal."""
         self.speed = gui.add_slider(
             "Speed",
             min=0.25,
@@ -112,6 +122,9 @@ class RunPanel:
             model=self.model.value.strip() or None,
         )
 
+    def _fill_instruction(self, text: str) -> None:
+        self.instruction.value = text
+
     def _on_plan(self, event: Any) -> None:
         text = self.instruction.value
         self._command(event, lambda: self.live.plan(text, model=self.model_config()))
@@ -154,9 +167,24 @@ class RunPanel:
             self.progress.value = 100.0 * e.start_index / max(1, self._steps_total)
         elif e.kind == "subgoal_finished" and e.success and self._steps_total:
             self.progress.value = min(100.0, 100.0 * (e.index + 1) / self._steps_total)
+        elif e.kind == "episode":
+            self.goal.visible = False
+        elif e.kind == "episode_finished" and e.goal is not None:
+            self.goal.content = goal_lines(e.goal.conditions)
+            self.goal.visible = True
         elif e.kind == "scene":
+            self.goal.visible = False
+            if self.alfred is not None:
+                self.alfred.show_loaded(getattr(e, "record", None))
             if e.scene != self.scene.value and e.scene in self.scene.options:
                 self.scene.value = e.scene
             if e.failures and tuple(self.failure.options) != tuple(e.failures):
                 self.failure.options = list(e.failures)
                 self.failure.value = e.failures[0]
+
+
+def goal_lines(conditions: list[tuple[str, bool]]) -> str:
+    """Markdown: the goal's conditions, each marked met (✓) or not (✗)."""
+    met = sum(1 for _, ok in conditions if ok)
+    rows = [f"- {'✓' if ok else '✗'} {escape(desc)}" for desc, ok in conditions]
+    return "\n".join([f"**Goal conditions:** {met}/{len(conditions)} met", "", *rows])
