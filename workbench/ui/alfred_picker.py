@@ -108,5 +108,5 @@ class AlfredPicker:
         index = next((i for i, r in enumerate(self.records) if r.id == record), None)
         room = self.records[index].room if index is not None else None
         self.loaded.content = (
-            f"<sub>loaded: record {index} ({escape(room or '?')}), `{escape(record)}`</sub>"
+            f"<sub>loaded: record {index} ({escape(room or '?')}) · {escape(record)}</sub>"
         )

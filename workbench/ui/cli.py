@@ -38,19 +38,19 @@ def cmd_serve(args: argparse.Namespace) -> int:
         app = WorkbenchApp(live, host=args.host, port=args.port)
         live.start()
         live.wait_ready(120)
+
+    def _stop(*_: Any) -> None:
+        stop.set()
+
+    # Ctrl-C and SIGTERM both end the wait below (SIGINT explicitly: a shell that starts the
+    # server in the background leaves SIGINT ignored), from the moment the URL is printed.
+    previous = {sig: signal.signal(sig, _stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     host = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
     url = f"http://{host}:{app.port}"
     print(url, flush=True)
     say(
         f"Socratic Workbench at {url} (scene {live.scene}, backend {config.model.provider}); Ctrl-C stops it"
     )
-
-    def _stop(*_: Any) -> None:
-        stop.set()
-
-    # Ctrl-C and SIGTERM both end the wait below (SIGINT explicitly: a shell that starts the
-    # server in the background leaves SIGINT ignored).
-    previous = {sig: signal.signal(sig, _stop) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         while not stop.wait(0.5):
             pass
