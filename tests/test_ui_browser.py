@@ -9,15 +9,14 @@ from __future__ import annotations
 import io
 import os
 import shutil
-import tempfile
 import time
 import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from ui_support import CHROMIUM, button, chromium_context, open_workbench, text_input, wait_status
 
-CHROMIUM = "/usr/bin/chromium"
 if not os.path.exists(CHROMIUM):
     pytest.skip(
         f"{CHROMIUM} not found: install Debian's chromium to run the browser tests",
@@ -36,15 +35,6 @@ pytestmark = pytest.mark.browser
 
 INSTRUCTION = "Put a chilled apple slice on the dining table"
 SHOTS = Path(__file__).resolve().parents[1] / "artifacts" / "screenshots"
-CHROMIUM_ARGS = [
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-quic",
-    "--no-first-run",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-]
 # Counts text changes in the Reasoning panel, from inside the page (not by polling from Python).
 OBSERVER_JS = """
 () => {
@@ -79,62 +69,20 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WorkbenchApp]:
 
 @pytest.fixture(scope="module")
 def browser_context(server: WorkbenchApp) -> Iterator[object]:
-    profile = tempfile.mkdtemp(prefix="wb-chromium-")
-    with sync_api.sync_playwright() as p:
-        ctx = p.chromium.launch_persistent_context(
-            profile,
-            executable_path=CHROMIUM,
-            headless=True,
-            args=CHROMIUM_ARGS,
-            viewport={"width": 1600, "height": 1000},
-            accept_downloads=True,
-        )
+    with chromium_context() as ctx:
         yield ctx
-        ctx.close()
-    shutil.rmtree(profile, ignore_errors=True)
 
 
 @pytest.fixture(scope="module")
 def page(server: WorkbenchApp, browser_context) -> object:
-    pg = browser_context.new_page()
-    pg.goto(f"http://127.0.0.1:{server.port}")
-    pg.get_by_role("button", name="Plan", exact=True).wait_for(timeout=30_000)
-    # With meshes in the scene the page stalls a few seconds while SwiftShader compiles shaders.
-    pg.wait_for_function(
-        "document.querySelector(\"canvas[data-engine^='three.js']\") !== null", timeout=30_000
-    )
-    time.sleep(3.5)
-    close = pg.locator("button.mantine-Notification-closeButton")
-    if close.count():  # viser's "software WebGL" warning covers part of the screenshots
-        close.first.click()
+    pg = open_workbench(browser_context, f"http://127.0.0.1:{server.port}")
     pg.evaluate(OBSERVER_JS)
     return pg
-
-
-def text_input(page, label: str):
-    """The input inside the innermost viser row whose label is ``label``."""
-    row = page.locator("div.mantine-Flex-root").filter(has=page.get_by_text(label, exact=True)).last
-    return row.locator("input:not([type=hidden]), textarea").first
-
-
-def wait_status(page, wanted: tuple[str, ...], timeout: float = 90.0) -> str:
-    end = time.monotonic() + timeout
-    value = ""
-    while time.monotonic() < end:
-        value = text_input(page, "Status").input_value()
-        if value in wanted:
-            return value
-        time.sleep(0.1)
-    raise AssertionError(f"status stayed {value!r}, wanted one of {wanted}")
 
 
 def shot(page, name: str) -> None:
     SHOTS.mkdir(parents=True, exist_ok=True)
     page.screenshot(path=str(SHOTS / f"{name}.png"))
-
-
-def button(page, name: str):
-    return page.get_by_role("button", name=name, exact=True)
 
 
 def set_speed(page, value: float) -> None:

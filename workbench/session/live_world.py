@@ -118,7 +118,8 @@ class WorldHost:
         record = task.id if task is not None else None
         self._fanout.publish(SceneLoaded(scene, self.geometry, self.failures, record))
         self.show(reset=True)
-        self._fanout.set_status(Status.IDLE, f"{what} loaded")
+        done = f"the record's room loaded ({scene})" if task is not None else f"{what} loaded"
+        self._fanout.set_status(Status.IDLE, done)
         return True
 
     def show(self, reset: bool = True, frame: bool = True) -> None:

@@ -45,7 +45,7 @@ class AlfredPicker:
         self.records = live.alfred_records
         self.folder = gui.add_folder("ALFRED records")
         with self.folder:
-            self.summary = gui.add_markdown(self._summary())
+            self.summary = gui.add_markdown(self._summary(None))
             self.task_type = gui.add_dropdown(
                 "Task type", options=[ANY, *task_types(self.records)], initial_value=ANY
             )
@@ -63,12 +63,16 @@ class AlfredPicker:
         self.room.on_update(lambda _: self._refilter())
         self.record.on_update(self._on_pick)
 
-    def _summary(self) -> str:
+    def _summary(self, found: int | None) -> str:
         error = self.live.alfred_error
         if error is not None:
             return f"⚠ {escape(error)}"
         name = Path(self.live.config.alfred or "").name
-        return f"<sub>{len(self.records)} records from {escape(name)}</sub>"
+        line = f"{len(self.records)} records from {escape(name)}"
+        if found is not None:
+            listed = f" (the first {MAX_LISTED} listed)" if found > MAX_LISTED else ""
+            line += f"; {found} match{listed}"
+        return f"<sub>{line}</sub>"
 
     @property
     def listed(self) -> list[int]:
@@ -82,8 +86,7 @@ class AlfredPicker:
         self._index = {record_label(i, self.records[i]): i for i in shown}
         self.record.options = [PICK, *self._index]
         self.record.value = PICK
-        more = f" (the first {MAX_LISTED} listed)" if len(found) > len(shown) else ""
-        self.record.hint = f"{len(found)} matching{more}"
+        self.summary.content = self._summary(len(found))
 
     def _on_pick(self, event: Any) -> None:
         index = self._index.get(self.record.value)

@@ -1,0 +1,88 @@
+"""The ALFRED picker in real headless Chromium (Playwright): ``serve --alfred`` as a person uses it.
+
+A server on the shared ALFRED file (the offline reasoner): filter the records by room, pick the
+living-room vase record, see its instruction filled in and its room built, run it, and read the
+goal's conditions, met, in the Run panel. Screenshots go to ``artifacts/screenshots/``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from ui_support import CHROMIUM, button, chromium_context, open_workbench, text_input, wait_status
+
+if not os.path.exists(CHROMIUM):
+    pytest.skip(
+        f"{CHROMIUM} not found: install Debian's chromium to run the browser tests",
+        allow_module_level=True,
+    )
+pytest.importorskip("playwright.sync_api", reason="playwright (PyPI) is not installed")
+
+import viser  # noqa: E402
+
+from workbench.session.live import LiveConfig, LiveSession  # noqa: E402
+from workbench.ui.app import WorkbenchApp  # noqa: E402
+
+pytestmark = pytest.mark.browser
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
+SHOTS = Path(__file__).resolve().parents[1] / "artifacts" / "screenshots"
+VASE = "Place a vase on a coffee table"
+"""Record 3 of the file: a living-room Pick that the offline planner solves."""
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WorkbenchApp]:
+    if not DATA.is_file():
+        pytest.skip(f"the shared ALFRED file {DATA} is not here")
+    root = tmp_path_factory.mktemp("alfred-browser")
+    live = LiveSession(LiveConfig(sessions_root=root / "sessions", speed=10.0, alfred=str(DATA)))
+    app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
+    live.start()
+    assert live.wait_ready(120)
+    yield app
+    live.close()
+    app.close(stop_server=False)
+    app.server.stop()
+
+
+@pytest.fixture(scope="module")
+def page(server: WorkbenchApp) -> Iterator[object]:
+    with chromium_context() as ctx:
+        yield open_workbench(ctx, f"http://127.0.0.1:{server.port}")
+
+
+def choose(page, label: str, option: str) -> None:
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
+def test_pick_a_living_room_record_then_run_it_and_see_its_goal_met(
+    server: WorkbenchApp, page
+) -> None:
+    page.get_by_role("tab", name="Run", exact=True).click()
+    page.get_by_text("820 records from valid_seen.jsonl", exact=False).wait_for(timeout=10_000)
+    choose(page, "Room", "living_room")
+    page.get_by_text("; 129 match", exact=False).wait_for(timeout=10_000)
+    page.get_by_label("Record", exact=True).click()
+    option = page.get_by_role("option", name=re.compile(r"^3 · Pick · living_room · Place a vase"))
+    option.wait_for(timeout=10_000)
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(SHOTS / "06-alfred-records.png"))
+    option.click()
+    page.get_by_text("loaded: record 3 (living_room)", exact=False).wait_for(timeout=60_000)
+    assert text_input(page, "Instruction").input_value() == VASE
+    assert server.live.scene == "livingroom-v1"
+    assert text_input(page, "Scene").input_value() == "livingroom-v1"
+    page.screenshot(path=str(SHOTS / "07-alfred-picked.png"))
+    button(page, "Plan").click()
+    wait_status(page, ("ready",), 60)
+    button(page, "Run").click()
+    assert wait_status(page, ("succeeded", "failed"), 120) == "succeeded"
+    page.get_by_text("1/1 met", exact=False).wait_for(timeout=10_000)
+    assert page.get_by_text("✓ a Vase is in a CoffeeTable", exact=False).count() == 1
+    page.screenshot(path=str(SHOTS / "08-alfred-goal-met.png"))
