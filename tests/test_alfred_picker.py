@@ -13,8 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-import viser
-from ui_support import wait_for
+from ui_support import served, wait_for
 
 from workbench.session.alfred_records import (
     ANY,
@@ -75,14 +74,9 @@ needs_data = pytest.mark.skipif(not DATA.is_file(), reason=f"the shared ALFRED f
 @pytest.fixture
 def app(tmp_path: Path, request: pytest.FixtureRequest) -> Iterator[WorkbenchApp]:
     alfred = getattr(request, "param", str(DATA))
-    live = LiveSession(LiveConfig(sessions_root=tmp_path / "sessions", speed=10.0, alfred=alfred))
-    wb = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
-    live.start()
-    assert live.wait_ready(120)
-    assert wb.wait_idle()
-    yield wb
-    live.close()
-    wb.close()
+    with served(LiveConfig(sessions_root=tmp_path / "sessions", speed=10.0, alfred=alfred)) as wb:
+        assert wb.wait_idle()
+        yield wb
 
 
 def status(app: WorkbenchApp) -> str:

@@ -7,26 +7,25 @@ goal's conditions, met, in the Run panel. Screenshots go to ``artifacts/screensh
 
 from __future__ import annotations
 
-import os
 import re
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from ui_support import CHROMIUM, button, chromium_context, open_workbench, text_input, wait_status
+from ui_support import (
+    button,
+    chromium_context,
+    open_workbench,
+    require_browser,
+    served,
+    text_input,
+    wait_status,
+)
 
-if not os.path.exists(CHROMIUM):
-    pytest.skip(
-        f"{CHROMIUM} not found: install Debian's chromium to run the browser tests",
-        allow_module_level=True,
-    )
-pytest.importorskip("playwright.sync_api", reason="playwright (PyPI) is not installed")
+from workbench.session.live import LiveConfig
+from workbench.ui.app import WorkbenchApp
 
-import viser  # noqa: E402
-
-from workbench.session.live import LiveConfig, LiveSession  # noqa: E402
-from workbench.ui.app import WorkbenchApp  # noqa: E402
-
+require_browser()
 pytestmark = pytest.mark.browser
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
@@ -40,14 +39,8 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WorkbenchApp]:
     if not DATA.is_file():
         pytest.skip(f"the shared ALFRED file {DATA} is not here")
     root = tmp_path_factory.mktemp("alfred-browser")
-    live = LiveSession(LiveConfig(sessions_root=root / "sessions", speed=10.0, alfred=str(DATA)))
-    app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
-    live.start()
-    assert live.wait_ready(120)
-    yield app
-    live.close()
-    app.close(stop_server=False)
-    app.server.stop()
+    with served(LiveConfig(sessions_root=root / "sessions", speed=10.0, alfred=str(DATA))) as app:
+        yield app
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,6 @@ file, in order. Screenshots go to ``artifacts/screenshots/``.
 from __future__ import annotations
 
 import io
-import os
 import shutil
 import time
 import zipfile
@@ -15,22 +14,22 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from ui_support import CHROMIUM, button, chromium_context, open_workbench, text_input, wait_status
+from ui_support import (
+    button,
+    chromium_context,
+    open_workbench,
+    require_browser,
+    served,
+    text_input,
+    wait_status,
+)
 
-if not os.path.exists(CHROMIUM):
-    pytest.skip(
-        f"{CHROMIUM} not found: install Debian's chromium to run the browser tests",
-        allow_module_level=True,
-    )
-sync_api = pytest.importorskip("playwright.sync_api", reason="playwright (PyPI) is not installed")
+from workbench.prompts import PromptLibrary, default_prompts_dir
+from workbench.session.export import load_export
+from workbench.session.live import LiveConfig
+from workbench.ui.app import WorkbenchApp
 
-import viser  # noqa: E402
-
-from workbench.prompts import PromptLibrary, default_prompts_dir  # noqa: E402
-from workbench.session.export import load_export  # noqa: E402
-from workbench.session.live import LiveConfig, LiveSession  # noqa: E402
-from workbench.ui.app import WorkbenchApp  # noqa: E402
-
+require_browser()
 pytestmark = pytest.mark.browser
 
 INSTRUCTION = "Put a chilled apple slice on the dining table"
@@ -55,16 +54,9 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WorkbenchApp]:
     root = tmp_path_factory.mktemp("browser")
     prompts = root / "prompts"
     shutil.copytree(default_prompts_dir(), prompts)
-    live = LiveSession(
-        LiveConfig(sessions_root=root / "sessions", prompts_dir=str(prompts), speed=2.0)
-    )
-    app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
-    live.start()
-    assert live.wait_ready(120)
-    yield app
-    live.close()
-    app.close(stop_server=False)
-    app.server.stop()
+    config = LiveConfig(sessions_root=root / "sessions", prompts_dir=str(prompts), speed=2.0)
+    with served(config) as app:
+        yield app
 
 
 @pytest.fixture(scope="module")

@@ -2,12 +2,18 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import tempfile
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
+
+import viser
+
+from workbench.session.live import LiveConfig, LiveSession
+from workbench.ui.app import WorkbenchApp
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
@@ -29,6 +35,33 @@ def wait_for(pred: Callable[[], bool], timeout: float = 90.0, what: str = "condi
             return
         time.sleep(0.02)
     raise AssertionError(f"timed out waiting for {what}")
+
+
+def require_browser() -> None:
+    """Skip the calling test module unless Chromium and Playwright are installed."""
+    import pytest
+
+    if not os.path.exists(CHROMIUM):
+        pytest.skip(
+            f"{CHROMIUM} not found: install Debian's chromium to run the browser tests",
+            allow_module_level=True,
+        )
+    pytest.importorskip("playwright.sync_api", reason="playwright (PyPI) is not installed")
+
+
+@contextmanager
+def served(config: LiveConfig) -> Iterator[WorkbenchApp]:
+    """The workbench on a live session of ``config``, on a free port; everything closed after."""
+    live = LiveSession(config)
+    app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
+    live.start()
+    assert live.wait_ready(120)
+    try:
+        yield app
+    finally:
+        live.close()
+        app.close(stop_server=False)
+        app.server.stop()
 
 
 @contextmanager
