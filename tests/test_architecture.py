@@ -40,9 +40,11 @@ LAYERS: dict[str, int] = {
 (``domain``: ALFRED's table) and its language (``language``: the readings of instructions) below
 the simulator and the models, which both read them."""
 
-PLACED: dict[str, int] = {"console": 0}
+PLACED: dict[str, int] = {"console": 0, "gym": 6}
 """Top-level modules DESIGN.md does not name, with their layer: ``console`` (progress lines,
-one-line messages, stdout kept clean; the standard library only) sits with core."""
+one-line messages, stdout kept clean; the standard library only) sits with core; ``gym`` (the
+scenes as Gymnasium environments, over the worlds and the session's goal reading) sits with
+``evals`` and ``ui``, another way in from outside."""
 
 TOP = max(LAYERS.values())
 FORBIDDEN: dict[tuple[str, str], str] = {
