@@ -205,3 +205,84 @@ def test_eval_alfred_json_has_rooms_and_task_types(tmp_path) -> None:
     md = (tmp_path / "r" / "report.md").read_text()
     assert "Socratic Planner" in md and "18.78" in md and "| Room |" in md
     assert (tmp_path / "r" / "by_task_type.png").stat().st_size > 10_000
+
+
+def _stderr_lines(p: subprocess.CompletedProcess) -> list[str]:
+    return [line for line in p.stderr.splitlines() if line.strip()]
+
+
+def test_a_rejected_key_an_unreachable_endpoint_and_an_unknown_scene_say_one_line(
+    tmp_path,
+) -> None:
+    from openai_server import reply_json, serve
+
+    with serve() as server:
+        server.then(*[reply_json(401, {"error": {"message": "bad key"}})] * 4)
+        p = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "workbench.cli",
+                "run",
+                "--instruction",
+                CHILLED,
+                "--backend",
+                "openai",
+                "--base-url",
+                server.url,
+                "--model",
+                "m",
+                "--out",
+                str(tmp_path / "a"),
+            ],
+            capture_output=True,
+            text=True,
+            timeout=120,
+            env={**os.environ, "OPENAI_API_KEY": "sk-wrong"},
+        )
+    lines = _stderr_lines(p)
+    assert p.returncode == 2 and len(lines) == 1, p.stderr
+    assert "API key rejected" in lines[0] and "sk-wrong" not in p.stderr
+    assert (tmp_path / "a" / "events.jsonl").is_file()  # the session log is intact
+
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "workbench.cli",
+            "run",
+            "--instruction",
+            CHILLED,
+            "--backend",
+            "openai",
+            "--base-url",
+            "http://127.0.0.1:9/v1",
+            "--model",
+            "m",
+            "--out",
+            str(tmp_path / "b"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "OPENAI_API_KEY": "sk-x"},
+    )
+    lines = _stderr_lines(p)
+    assert p.returncode == 1 and len(lines) == 1, p.stderr
+    assert "unreachable" in lines[0]
+
+    p = wb("run", "--scene", "moon-v1", "--instruction", CHILLED)
+    lines = _stderr_lines(p)
+    assert p.returncode == 2 and len(lines) == 1 and "unknown scene" in lines[0], p.stderr
+    assert "pybullet" not in p.stderr
+
+
+def test_no_pybullet_banner_and_scene_specific_failure_kinds() -> None:
+    p = wb("run", "--instruction", CHILLED, "--inject", "lid_closed")
+    assert p.returncode == 2 and "pybullet" not in p.stderr + p.stdout
+    assert "does not apply to scene 'kitchen-v1'" in p.stderr
+    assert "lid_closed" not in p.stderr.split("it has:")[-1]
+    p = wb("run", "--instruction", CHILLED, "--seed", "-5")
+    assert p.returncode == 2 and _stderr_lines(p) == [
+        "error: bad seed -5: a seed is a whole number from 0"
+    ]

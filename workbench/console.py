@@ -59,7 +59,14 @@ class ProgressBar:
 
 
 class EpisodeProgress:
-    """Prints the loop's progress on stderr as events arrive (a session log subscriber)."""
+    """Prints the loop's progress on stderr as events arrive (a session log subscriber).
+
+    An error that stops the episode (a rejected key, an unreachable endpoint) is left to the
+    command's own last line, which names the session log too: it is said once, not three times.
+    """
+
+    def __init__(self) -> None:
+        self.stopped_by_error = False
 
     def __call__(self, e: Any) -> None:
         k = e.kind
@@ -91,8 +98,12 @@ class EpisodeProgress:
         elif k == "feedback":
             for p in e.pairs:
                 say(f"  VSR feedback: {p.answer}")
+        elif k == "notice" and e.level == "error":
+            self.stopped_by_error = True
         elif k == "notice" and e.level != "info":
             say(f"  {e.level}: {e.message}")
+        elif k == "episode_finished" and self.stopped_by_error and not e.success:
+            return
         elif k == "episode_finished":
             goal = f", goal {e.goal.satisfied}/{e.goal.total}" if e.goal else ""
             say(
