@@ -286,3 +286,21 @@ def test_no_pybullet_banner_and_scene_specific_failure_kinds() -> None:
     assert p.returncode == 2 and _stderr_lines(p) == [
         "error: bad seed -5: a seed is a whole number from 0"
     ]
+
+
+def test_progress_bar_draws_on_a_terminal_only(monkeypatch) -> None:
+    import io
+
+    from workbench.console import ProgressBar
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    for stream, drawn in ((Terminal(), True), (io.StringIO(), False)):
+        monkeypatch.setattr(sys, "stderr", stream)
+        bar = ProgressBar("suite")
+        for i in range(1, 4):
+            bar(i, 3)
+        out = stream.getvalue()
+        assert ("3/3" in out and "suite" in out) is drawn, out

@@ -2,8 +2,9 @@
 
 Shared by ``workbench`` (:mod:`workbench.cli`) and the sub-commands defined next to the code
 they drive (``eval``, ``replay``, ``serve``). It sits below all of them and imports only the
-standard library, so a library module that needs one of these (the suite runner keeps
-pybullet's C-level output off stdout) never reaches up into a CLI module.
+standard library (and tqdm, for the progress bar, when one is drawn), so a library module that
+needs one of these (the suite runner keeps pybullet's C-level output off stdout) never reaches
+up into a CLI module.
 """
 
 from __future__ import annotations
@@ -41,21 +42,25 @@ def say(text: str) -> None:
 
 
 class ProgressBar:
-    """A progress bar on stderr when it is a terminal; silent otherwise."""
+    """A progress bar on stderr (tqdm's: rate and time left) when it is a terminal; silent
+    otherwise. Called with (done, total) as results come back."""
 
     def __init__(self, label: str) -> None:
         self.label = label
         self.tty = sys.stderr.isatty()
+        self._bar: Any = None
 
     def __call__(self, done: int, total: int) -> None:
         if not self.tty:
             return
-        width = 30
-        filled = int(width * done / max(total, 1))
-        sys.stderr.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] {done}/{total}")
-        if done == total:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
+        if self._bar is None:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total, desc=self.label, unit="ep", file=sys.stderr, leave=True)
+        self._bar.update(done - self._bar.n)
+        if done >= total:
+            self._bar.close()
+            self._bar = None
 
 
 class EpisodeProgress:
