@@ -40,6 +40,7 @@ from pathlib import Path
 from workbench.core.errors import ConfigError
 from workbench.session.alfred_records import AlfredRecord, load_records, record_task
 from workbench.session.live_commands import (
+    AFTER_PLAN,
     Controls,
     check_backend,
     check_can_change,
@@ -214,12 +215,38 @@ class LiveSession:
             self._controls.put("step")
         self._fanout.set_status(Status.RUNNING, "starting a step")
 
-    def run(self) -> None:
-        """Execute subgoals one after another until the episode ends or Pause."""
+    def run(self, instruction: str | None = None, model: ModelConfig | None = None) -> None:
+        """Execute subgoals one after another until the episode ends or Pause.
+
+        Pressed while a plan is being made, it runs that plan once it is ready. Given an
+        ``instruction`` (what is typed) that nothing has been planned for yet, it plans it
+        first (with ``model``, as :meth:`plan`) and then runs.
+        """
+        c = self._controls
         with self._lock:
-            check_can_execute(self.status, self._controls.plan_pending, "Run")
-            self._controls.put("run")
+            if self.status == Status.PLANNING or c.plan_pending:
+                c.put("run", AFTER_PLAN)  # commands are taken in order: after the plan
+                return
+            fresh = instruction is not None and self._unplanned(instruction)
+            if not fresh:
+                check_can_execute(self.status, c.plan_pending, "Run")
+                c.put("run")
+        if fresh:
+            assert instruction is not None
+            self.plan(instruction, model=model)
+            c.put("run", AFTER_PLAN)
+            return
         self._fanout.set_status(Status.RUNNING, "starting")
+
+    def _unplanned(self, instruction: str) -> bool:
+        """Whether Run with ``instruction`` typed must plan it first: nothing is planned, the
+        episode is over, or a plan is ready for another instruction."""
+        if self.status in (Status.IDLE, Status.SUCCEEDED, Status.FAILED):
+            return bool(instruction.strip())
+        planned = self.episode.instruction if self.episode else ""
+        return self.status == Status.READY and " ".join(instruction.split()) != " ".join(
+            planned.split()
+        )
 
     def pause(self) -> None:
         """Stop after the current subgoal; an LLM call in flight is cancelled."""

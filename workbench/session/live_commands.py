@@ -26,6 +26,9 @@ from workbench.session.live_items import (
 )
 from workbench.session.runner import ModelConfig
 
+AFTER_PLAN = "after plan"
+"""A Run queued behind a Plan (pressed while planning, or with a new instruction typed)."""
+
 
 @dataclass(frozen=True)
 class Command:

@@ -26,7 +26,7 @@ from workbench.core.errors import (
     WorkbenchError,
 )
 from workbench.core.events import Notice
-from workbench.session.live_commands import Command, Controls
+from workbench.session.live_commands import AFTER_PLAN, Command, Controls
 from workbench.session.live_fanout import Fanout
 from workbench.session.live_items import BUSY, EpisodeOpened, LiveConfig, Status
 from workbench.session.live_world import WorldFactory, WorldHost
@@ -250,6 +250,14 @@ class EpisodeDriver:
         self._do_step(continuing=False)
 
     def _on_run(self, cmd: Command) -> None:
+        runner = self._runner
+        if cmd.arg == AFTER_PLAN and (
+            runner is None
+            or runner.loop is None
+            or runner.loop.state.plan is None
+            or runner.result is not None
+        ):
+            return  # the plan it waited for did not come (failed or stopped): nothing to run
         if self._controls.pause_requested or not self._can_execute("Run"):
             return
         self._controls.cancel.clear()

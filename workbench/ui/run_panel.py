@@ -93,7 +93,11 @@ class RunPanel:
         self.scene.on_update(self._on_scene)
         self.plan_button.on_click(self._on_plan)
         self.step_button.on_click(lambda e: self._command(e, self.live.step))
-        self.run_button.on_click(lambda e: self._command(e, self.live.run))
+        self.run_button.on_click(
+            lambda e: self._command(
+                e, lambda: self.live.run(self.instruction.value, model=self.model_config())
+            )
+        )
         self.pause_button.on_click(lambda e: self._command(e, self.live.pause))
         self.reset_button.on_click(lambda e: self._command(e, self.live.reset))
         self.speed.on_update(
