@@ -1,4 +1,6 @@
-# Scene file template — every field, with its meaning and default. Copy to scenes/<id>.yaml.
+# Scene file template — every field, with its meaning and default. Copy to scenes/<id>.yaml
+# (and register the id in workbench/sim/registry.py), or keep the copy anywhere and run it with
+# `workbench run|serve --scene path/to/room.yaml`.
 # Files whose name starts with "_" are not scenes. Validated by the schema of the file's kind
 # (this one: household, workbench/sim/household/schema.py): an unknown key or a bad value is an
 # error naming the file, the field and the allowed values.
@@ -11,7 +13,8 @@
 # and facing it, z up.
 
 kind: household                 # optional (household is the default); a tabletop file says tabletop
-id: my-scene-v1                 # required; must equal the file name without .yaml
+id: my-scene-v1                 # required; in scenes/, the file name without .yaml; elsewhere,
+                                # any id that is not already a scene's
 description: One line shown in the scene list.   # required
 rules:                          # required; plain-language rules rendered into the prompts
   - You can hold only one object at a time.

@@ -6,20 +6,24 @@ import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
+import yaml
 
 CHILLED = "Put a chilled apple slice on the dining table"
 
 
-def wb(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+def wb(*args: str, timeout: float = 120, cwd: Path | None = None) -> subprocess.CompletedProcess:
     env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
+    env.pop("WORKBENCH_SESSIONS_DIR", None)
     return subprocess.run(
         [sys.executable, "-m", "workbench.cli", *args],
         capture_output=True,
         text=True,
         timeout=timeout,
         env=env,
+        cwd=cwd,
     )
 
 
@@ -99,6 +103,57 @@ def test_scenes_and_prompts() -> None:
     assert p.returncode == 0
     names = {t["name"] for t in json.loads(p.stdout)["templates"]}
     assert {"std", "tp", "validity", "feedback", "replan"} <= names
+
+
+def test_sessions_go_to_the_current_directory(tmp_path: Path) -> None:
+    p = wb("run", "--instruction", CHILLED, "--json", "--quiet", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    session = Path(json.loads(p.stdout)["session_dir"])
+    assert session.parent == tmp_path / "sessions"
+    assert (session / "events.jsonl").is_file()
+
+
+def test_run_in_a_scene_file_of_ones_own(tmp_path: Path) -> None:
+    from workbench.sim import scenes_dir
+
+    data = yaml.safe_load((scenes_dir() / "kitchen-v1.yaml").read_text(encoding="utf-8"))
+    room = tmp_path / "room.yaml"
+    room.write_text(yaml.safe_dump({**data, "id": "my-kitchen-v1"}), encoding="utf-8")
+    p = wb(
+        "run",
+        "--scene",
+        str(room),
+        "--instruction",
+        CHILLED,
+        "--json",
+        "--out",
+        str(tmp_path / "s"),
+    )
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["success"] is True
+    started = json.loads((tmp_path / "s" / "events.jsonl").read_text().splitlines()[0])
+    assert started["config"]["scene"] == "my-kitchen-v1"
+    assert started["config"]["scene_file"] == str(room.resolve())
+    p = wb("replay", str(tmp_path / "s"), "--json")
+    assert p.returncode == 0, p.stderr
+
+    del data["rules"]
+    room.write_text(yaml.safe_dump({**data, "id": "my-kitchen-v1"}), encoding="utf-8")
+    p = wb("run", "--scene", str(room), "--instruction", CHILLED)
+    assert p.returncode == 2, p.stderr
+    last = p.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"error: {room}: field 'rules'"), last
+    assert "Traceback" not in p.stderr
+
+
+def test_prompts_copy_to_makes_an_editable_copy(tmp_path: Path) -> None:
+    p = wb("prompts", "--copy-to", str(tmp_path / "mine"))
+    assert p.returncode == 0, p.stderr
+    p = wb("prompts", "--prompts-dir", str(tmp_path / "mine"), "--json")
+    assert p.returncode == 0, p.stderr
+    assert {"std", "tp", "validity"} <= {t["name"] for t in json.loads(p.stdout)["templates"]}
+    p = wb("prompts", "--copy-to", str(tmp_path / "mine"))
+    assert p.returncode == 2 and "already holds" in p.stderr.strip().splitlines()[-1]
 
 
 def test_run_task_from_suite(tmp_path) -> None:

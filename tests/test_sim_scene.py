@@ -8,7 +8,17 @@ import pytest
 import yaml
 
 from workbench.core.errors import ConfigError, SceneFileError
-from workbench.sim import SCENES, load_scene_file, load_world, scenes_dir
+from workbench.core.paths import checkout_root, shipped_dir
+from workbench.sim import (
+    SCENES,
+    is_scene_file,
+    kind_of,
+    load_scene_file,
+    load_world,
+    scene_file,
+    scenes_dir,
+    use_scene,
+)
 from workbench.sim.household import rules
 from workbench.sim.household.schema import DEFAULT_MODELS
 
@@ -189,3 +199,55 @@ def test_a_scene_of_another_kind_than_registered_is_refused(
     monkeypatch.setenv("WORKBENCH_SCENES_DIR", str(tmp_path))
     with pytest.raises(SceneFileError, match=r"'tabletop', but 'kitchen-v1' is registered as"):
         load_world("kitchen-v1")
+
+
+@pytest.fixture
+def own_scenes(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Scenes of one's own registered by a test are gone after it."""
+    monkeypatch.setattr(SCENES, "_entries", dict(SCENES._entries))
+
+
+@pytest.mark.parametrize("kind_file", ["kitchen-v1", "tabletop-ur5e-v1"])
+def test_a_scene_file_of_ones_own_is_registered_under_its_id(
+    tmp_path: Path, own_scenes: None, kind_file: str
+) -> None:
+    data = yaml.safe_load((scenes_dir() / f"{kind_file}.yaml").read_text())
+    path = tmp_path / "room.yaml"
+    path.write_text(yaml.safe_dump({**data, "id": "my-room-v1"}), encoding="utf-8")
+    assert is_scene_file(str(path)) and is_scene_file("room.yml") and not is_scene_file(kind_file)
+    assert use_scene(str(path)) == "my-room-v1"
+    assert use_scene(str(path)) == "my-room-v1", "registering the same file twice is a no-op"
+    assert SCENES.get("my-room-v1").path == path.resolve()
+    assert scene_file("my-room-v1") == path.resolve()
+    assert kind_of("my-room-v1") is kind_of(kind_file)
+    world = load_world("my-room-v1")
+    try:
+        assert world.scene_id == "my-room-v1"
+        assert world.vocabulary().object_types
+    finally:
+        world.close()
+
+
+def test_a_scene_file_of_ones_own_is_validated_and_keeps_its_own_id(
+    tmp_path: Path, own_scenes: None, base_data: dict
+) -> None:
+    with pytest.raises(SceneFileError, match=r"field 'id': 'kitchen-v1' is already a scene"):
+        use_scene(str(_write(tmp_path, base_data)))
+    assert use_scene(str(scenes_dir() / "kitchen-v1.yaml")) == "kitchen-v1"
+    assert SCENES.get("kitchen-v1").path is None, "a shipped scene's own file is that scene"
+    base_data["id"] = "my-room-v1"
+    del base_data["description"]
+    with pytest.raises(SceneFileError, match=r"broken.yaml: field 'description'"):
+        use_scene(str(_write(tmp_path, base_data)))
+    with pytest.raises(SceneFileError, match="cannot read scene file"):
+        use_scene(str(tmp_path / "missing.yaml"))
+    with pytest.raises(ConfigError, match="unknown scene 'moon-v1'"):
+        use_scene("moon-v1")
+    assert "my-room-v1" not in SCENES
+
+
+def test_shipped_data_is_read_from_the_checkout() -> None:
+    root = Path(__file__).resolve().parents[1]
+    assert checkout_root() == root
+    assert shipped_dir("scenes") == root / "scenes" == scenes_dir()
+    assert shipped_dir("prompts") == root / "prompts"

@@ -24,6 +24,7 @@ from workbench.console import (
 )
 from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.session.model_args import add_model_args, model_config_from_args
+from workbench.session.scene_args import add_scene_arg, scene_from_args
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -33,6 +34,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from workbench.evals.suites import find_task
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
+    scene = scene_from_args(args.scene)
     if args.alfred and args.task:
         raise ConfigError("give --alfred FILE --record N or --task ID, not both")
     if args.record is not None and not args.alfred:
@@ -41,7 +43,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.alfred:
         task, world = _alfred_task(args)
     else:
-        task = find_task(args.task, args.scene) if args.task else None
+        task = find_task(args.task, scene) if args.task else None
     fewshot = fewshot_from_args(args)
     instruction = (
         args.instruction if args.instruction is not None else (task.instruction if task else None)
@@ -49,7 +51,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if instruction is None:
         raise ConfigError("give --instruction TEXT or --task ID")
     config = EpisodeConfig(
-        scene=task.scene if task else args.scene,
+        scene=task.scene if task else scene,
         seed=args.seed if args.seed is not None else (task.seed if task else 0),
         instruction=instruction,
         task_id=task.id if task else None,
@@ -155,6 +157,10 @@ def cmd_prompts(args: argparse.Namespace) -> int:
     if args.show:
         print(lib.get(args.show).source, end="")
         return EXIT_OK
+    if args.copy_to:
+        copied = lib.copy_to(args.copy_to)
+        say(f"copied {len(copied)} templates to {args.copy_to} (use them with --prompts-dir)")
+        return EXIT_OK
     if args.json:
         print(json.dumps({"directory": str(lib.directory), "templates": rows}, indent=2))
         return EXIT_OK
@@ -182,7 +188,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     run = sub.add_parser("run", help="plan and execute one instruction headless")
-    run.add_argument("--scene", default="kitchen-v1")
+    add_scene_arg(run)
     run.add_argument("--instruction", help="what the robot should do")
     run.add_argument("--task", help="a suite task id instead of an instruction (e.g. cool-01)")
     run.add_argument(
@@ -199,7 +205,10 @@ def build_parser() -> argparse.ArgumentParser:
     add_fewshot_args(run)
     run.add_argument("--max-replans", type=int, default=8)
     run.add_argument("--max-retries", type=int, default=2)
-    run.add_argument("--out", help="session directory (default: a new folder under sessions/)")
+    run.add_argument(
+        "--out",
+        help="session directory (default: a new folder under $WORKBENCH_SESSIONS_DIR or ./sessions/)",
+    )
     run.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     run.add_argument("--quiet", action="store_true", help="no progress on stderr")
     add_model_args(run)
@@ -212,6 +221,7 @@ def build_parser() -> argparse.ArgumentParser:
     pr = sub.add_parser("prompts", help="list (and validate) the prompt templates")
     pr.add_argument("--prompts-dir")
     pr.add_argument("--show", metavar="NAME", help="print one template")
+    pr.add_argument("--copy-to", metavar="DIR", help="copy the templates into DIR to edit them")
     pr.add_argument("--json", action="store_true")
     pr.set_defaults(func=cmd_prompts)
 

@@ -30,6 +30,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
 from workbench.core.errors import PromptError
+from workbench.core.paths import is_installed_data, shipped_dir
 
 _PLACEHOLDER = re.compile(r"\{\{|\}\}|\{([a-z][a-z0-9_]*)\}|\{|\}")
 _FRONT = re.compile(r"\A---\n(.*?)\n---\n?(.*)\Z", re.S)
@@ -39,9 +40,10 @@ REQUIRED_TEMPLATES = ("std", "tp", "tp_nostd", "cot", "validity", "feedback", "r
 
 
 def default_prompts_dir() -> Path:
-    """``$WORKBENCH_PROMPTS_DIR`` or the repository's ``prompts/``."""
+    """``$WORKBENCH_PROMPTS_DIR``, else the templates that ship with the workbench
+    (:func:`~workbench.core.paths.shipped_dir`)."""
     env = os.environ.get("WORKBENCH_PROMPTS_DIR")
-    return Path(env) if env else Path(__file__).resolve().parents[1] / "prompts"
+    return Path(env) if env else shipped_dir("prompts")
 
 
 class _Front(BaseModel):
@@ -182,12 +184,40 @@ class PromptLibrary:
             )
         return tpl
 
+    def copy_to(self, directory: Path | str) -> list[Path]:
+        """Copy every template into ``directory`` (created) to edit there; nothing is overwritten.
+
+        Raises:
+            PromptError: a template of the same name is already there.
+        """
+        target = Path(directory)
+        names = self.names()
+        taken = [n for n in names if (target / f"{n}.md").exists()]
+        if taken:
+            raise PromptError(f"{target}: already holds {', '.join(f'{n}.md' for n in taken)}")
+        target.mkdir(parents=True, exist_ok=True)
+        copied = []
+        for name in names:
+            path = target / f"{name}.md"
+            path.write_text(self.path(name).read_text(encoding="utf-8"), encoding="utf-8")
+            copied.append(path)
+        return copied
+
     def validate_all(self) -> list[PromptTemplate]:
         """Load every required template (raising the first error)."""
         return [self.get(n) for n in REQUIRED_TEMPLATES]
 
     def save(self, name: str, text: str) -> PromptTemplate:
-        """Validate ``text`` and write it; an invalid template is refused and the file untouched."""
+        """Validate ``text`` and write it; an invalid template is refused and the file untouched.
+
+        The templates installed inside the package are never written: edit a copy
+        (:meth:`copy_to`) given as the prompts directory.
+        """
+        if is_installed_data(self.directory):
+            raise PromptError(
+                f"the templates installed with the workbench ({self.directory}) are not edited "
+                "in place: copy them (`workbench prompts --copy-to DIR`) and use --prompts-dir DIR"
+            )
         tpl = parse_template(text, origin=f"edited {name}")
         if tpl.name != name:
             raise PromptError(f"edited {name}: front matter name must stay {name!r}")

@@ -30,6 +30,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from workbench.core.errors import ConfigError
+from workbench.core.paths import checkout_root
 from workbench.evals.alfred import AlfredRecord, load_records
 
 POOL_FILE = "train_llm_planner_100.jsonl"
@@ -39,11 +40,15 @@ DEFAULT_SHOTS = 9
 
 
 def default_alfred_dir() -> Path:
-    """``$WORKBENCH_ALFRED_DIR``, else ``../shared/data/alfred`` beside the repository."""
+    """``$WORKBENCH_ALFRED_DIR``; else, running from a checkout, ``../shared/data/alfred`` beside
+    it; else ``alfred/`` in the current directory (the data does not ship with the package)."""
     env = os.environ.get("WORKBENCH_ALFRED_DIR")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2].parent / "shared" / "data" / "alfred"
+    root = checkout_root()
+    if root is not None:
+        return root.parent / "shared" / "data" / "alfred"
+    return Path.cwd() / "alfred"
 
 
 def default_pool_path() -> Path:

@@ -24,6 +24,7 @@ from typing import Any
 from pydantic import ValidationError
 
 from workbench.core.errors import CancelledError
+from workbench.core.paths import working_dir
 from workbench.llm.protocol import ChatModel, ChatRequest, ChunkCallback, Completion, Message
 
 logger = logging.getLogger(__name__)
@@ -36,9 +37,9 @@ CACHE_DIR_ENV = "WORKBENCH_CACHE_DIR"
 
 
 def default_cache_dir() -> Path:
-    """``$WORKBENCH_CACHE_DIR``, or ``.cache/llm/`` in the repository (evaluations cache there)."""
-    env = os.environ.get(CACHE_DIR_ENV, "").strip()
-    return Path(env).expanduser() if env else Path(__file__).resolve().parents[2] / ".cache" / "llm"
+    """``$WORKBENCH_CACHE_DIR``, else ``.cache/llm/`` in the current directory (evaluations
+    cache there)."""
+    return working_dir(CACHE_DIR_ENV, ".cache/llm")
 
 
 def cache_key(

@@ -120,9 +120,10 @@ class LiveConfig:
     model: ModelConfig = field(default_factory=ModelConfig)
     variant: str = "socratic"
     sessions_root: Path | None = None
-    """Where episodes are written (``sessions/`` of the repository when ``None``)."""
+    """Where episodes are written (``$WORKBENCH_SESSIONS_DIR``, else ``sessions/`` in the current
+    directory, when ``None``)."""
     prompts_dir: str | None = None
-    """The prompt templates the episodes use (the repository's ``prompts/`` when ``None``)."""
+    """The prompt templates the episodes use (the shipped ones when ``None``)."""
     speed: float = 1.0
     width: int = 320
     height: int = 240

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from workbench.core.events import LIVE_ONLY, Event
+from workbench.core.paths import working_dir
 from workbench.core.types import Observation
 from workbench.session.subscribers import Subscriber, Subscribers
 
@@ -21,8 +22,13 @@ def new_session_id() -> str:
     return datetime.now(UTC).strftime("%Y%m%d-%H%M%S-") + secrets.token_hex(3)
 
 
+SESSIONS_DIR_ENV = "WORKBENCH_SESSIONS_DIR"
+"""Overrides :func:`default_sessions_root`."""
+
+
 def default_sessions_root() -> Path:
-    return Path(__file__).resolve().parents[2] / "sessions"
+    """``$WORKBENCH_SESSIONS_DIR``, else ``sessions/`` in the current directory."""
+    return working_dir(SESSIONS_DIR_ENV, "sessions")
 
 
 class SessionLog:

@@ -79,6 +79,9 @@ class EpisodeConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
     scene: str = "kitchen-v1"
+    scene_file: str | None = None
+    """The file of a scene of one's own (``--scene FILE.yaml``) that ``scene`` is registered from;
+    recorded so that replay can rebuild it. ``None`` for a shipped scene."""
     seed: int = 0
     instruction: str
     task_id: str | None = None
@@ -166,6 +169,28 @@ class _PlannerEnv:
         return StepView(outcome.success, obs, path)
 
 
+def _with_scene_file(config: EpisodeConfig) -> EpisodeConfig:
+    """``config`` with the scene of one's own registered (from a recording) or recorded (from the
+    registry); a shipped scene's config is returned as it is.
+
+    Raises:
+        ConfigError: the recorded file is not the scene's any more (another id, or invalid).
+    """
+    from workbench.sim import SCENES, register_scene_file
+
+    if config.scene_file is not None:
+        scene = register_scene_file(config.scene_file)
+        if scene != config.scene:
+            raise ConfigError(
+                f"{config.scene_file}: field 'id': {scene!r}, but the episode ran in {config.scene!r}"
+            )
+        return config
+    entry = SCENES.get(config.scene) if config.scene in SCENES else None
+    if entry is not None and entry.path is not None:
+        return config.model_copy(update={"scene_file": str(entry.path)})
+    return config
+
+
 class EpisodeRunner:
     """One episode in one session directory.
 
@@ -173,7 +198,8 @@ class EpisodeRunner:
         config: the episode's settings.
         world: a built world to reuse (it is reset to ``config.seed``); built when omitted.
         model: a chat model to reuse; built from ``config.model`` when omitted.
-        session_dir: where the session goes; a new folder under ``sessions/`` when omitted.
+        session_dir: where the session goes; a new folder under ``sessions_root`` (default
+            :func:`~workbench.session.log.default_sessions_root`) when omitted.
         cancel: set it to stop planning or running at the next safe point.
     """
 
@@ -190,6 +216,7 @@ class EpisodeRunner:
         instruction = check_instruction(config.instruction)
         if instruction != config.instruction:
             config = config.model_copy(update={"instruction": instruction})
+        config = _with_scene_file(config)
         self.variant = VARIANTS.get(config.variant)
         if self.variant.examples and examples is None:
             raise ConfigError(

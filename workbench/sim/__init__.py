@@ -21,9 +21,13 @@ from workbench.sim.registry import (
     ROOMS,
     SCENES,
     SUITES,
+    is_scene_file,
     kind_of,
     load_scene_file,
     load_world,
+    register_scene_file,
+    scene_file,
+    use_scene,
 )
 from workbench.sim.scene_file import scene_path, scenes_dir
 from workbench.sim.viewer import JointInfo, MeshPart, RobotView, Viewable
@@ -42,9 +46,13 @@ __all__ = [
     "SceneKind",
     "Snapshot",
     "Viewable",
+    "is_scene_file",
     "kind_of",
     "load_scene_file",
     "load_world",
+    "register_scene_file",
+    "scene_file",
     "scene_path",
     "scenes_dir",
+    "use_scene",
 ]

@@ -57,10 +57,13 @@ class SceneKind:
 
 @dataclass(frozen=True)
 class SceneEntry:
-    """A registered scene: its file (``scenes/<file>.yaml``) and its kind's name."""
+    """A registered scene: its file and its kind's name."""
 
     file: str
+    """The shipped file's name without ``.yaml`` (``scenes/<file>.yaml``)."""
     kind: str
+    path: Path | None = None
+    """A scene file of one's own (absolute), registered at run time; ``None`` for a shipped one."""
 
 
 __all__ = ["GoalReader", "SceneEntry", "SceneKind"]

@@ -2,13 +2,16 @@
 
 Two registries: :data:`KINDS` (``household``, ``tabletop``: each a
 :class:`~workbench.sim.kind.SceneKind`) and :data:`SCENES` (scene id -> its file and kind). A new
-room of an existing kind is one scene file, its assets and one ``SCENES.register`` line here; a
-new kind is a package with a ``kind`` module and one ``KINDS.register`` line. Everything else
-(loading a file, building a world, its failures, goal reader and suites) follows from the kind.
+room of an existing kind is one scene file, its assets and one ``SCENES.register`` line here
+(a room of one's own needs only its file: ``--scene path/to/room.yaml`` registers it at run
+time, :func:`use_scene`); a new kind is a package with a ``kind`` module and one
+``KINDS.register`` line. Everything else (loading a file, building a world, its failures, goal
+reader and suites) follows from the kind.
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -78,6 +81,55 @@ def load_scene_file(path: str | Path) -> Any:
     return KINDS.get(name).validate(data, path)
 
 
+def is_scene_file(scene: str) -> bool:
+    """Whether ``--scene`` names a file (``.yaml``/``.yml``, or a path) rather than an id."""
+    return scene.endswith((".yaml", ".yml")) or "/" in scene or os.sep in scene
+
+
+def register_scene_file(path: str | Path) -> str:
+    """Register a scene file of one's own under its ``id`` and return that id.
+
+    The file is validated by its kind's schema first. Registering the same file again (or a
+    shipped scene's own file) is a no-op, so a recorded session that names it can be rebuilt in
+    the process that ran it.
+
+    Raises:
+        SceneFileError: the file does not load or validate, or its id is already another scene's.
+    """
+    path = Path(path).expanduser().resolve()
+    spec = load_scene_file(path)
+    if spec.id in SCENES:
+        entry = SCENES.get(spec.id)
+        if path in (entry.path, scene_file(spec.id).resolve()):
+            return spec.id
+        where = entry.path or "the shipped scenes"
+        raise SceneFileError(
+            f"{path}: field 'id': {spec.id!r} is already a scene (from {where}); "
+            "give this one an id of its own"
+        )
+    SCENES.register(spec.id, SceneEntry(spec.id, spec.kind, path))
+    return spec.id
+
+
+def use_scene(scene: str) -> str:
+    """The scene id ``--scene`` means: a registered id as it is, or the id of a scene file of
+    one's own, which is registered (:func:`register_scene_file`).
+
+    Raises:
+        ConfigError: an unknown id. SceneFileError: a file that does not load or validate.
+    """
+    if is_scene_file(scene):
+        return register_scene_file(scene)
+    SCENES.get(scene)
+    return scene
+
+
+def scene_file(scene_id: str) -> Path:
+    """The file the registered scene ``scene_id`` is built from."""
+    entry = SCENES.get(scene_id)
+    return entry.path or scene_path(entry.file)
+
+
 def load_world(scene_id: str, *, width: int = 320, height: int = 240, seed: int = 0) -> World:
     """Build the registered scene ``scene_id`` and reset it with ``seed``.
 
@@ -86,7 +138,7 @@ def load_world(scene_id: str, *, width: int = 320, height: int = 240, seed: int 
         is of another kind than the scene is registered as.
     """
     entry = SCENES.get(scene_id)
-    spec = load_scene_file(scene_path(entry.file))
+    spec = load_scene_file(scene_file(scene_id))
     if spec.id != scene_id:
         raise SceneFileError(
             f"{spec.path}: field 'id': {spec.id!r} does not match the scene id {scene_id!r}"
@@ -106,8 +158,12 @@ __all__ = [
     "ROOMS",
     "SCENES",
     "SUITES",
+    "is_scene_file",
     "kind_of",
     "load_scene_file",
     "load_world",
     "register_kind",
+    "register_scene_file",
+    "scene_file",
+    "use_scene",
 ]

@@ -1,6 +1,6 @@
 """Scene files on disk: where they live and how their YAML is read, for every scene kind.
 
-A scene file (``scenes/<id>.yaml``) is a mapping of fields; its ``kind`` (``household`` when
+A scene file (``scenes/<id>.yaml``, or a file of one's own given by its path) is a mapping of fields; its ``kind`` (``household`` when
 absent) names the scene kind whose schema validates the rest (:mod:`workbench.sim.registry`).
 Reading problems are :class:`~workbench.core.errors.SceneFileError` naming the file.
 """
@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 
 from workbench.core.errors import ConfigError, SceneFileError
+from workbench.core.paths import shipped_dir
 
 DEFAULT_KIND = "household"
 """The kind of a scene file that names none."""
@@ -34,11 +35,12 @@ _YamlLoader.add_implicit_resolver(
 
 
 def scenes_dir() -> Path:
-    """Where scene files live: ``$WORKBENCH_SCENES_DIR`` or the repository's ``scenes/``."""
+    """Where the registered scenes' files live: ``$WORKBENCH_SCENES_DIR``, else the scenes that
+    ship with the workbench (:func:`~workbench.core.paths.shipped_dir`)."""
     env = os.environ.get("WORKBENCH_SCENES_DIR")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[2] / "scenes"
+    return shipped_dir("scenes")
 
 
 def scene_path(scene_id: str) -> Path:

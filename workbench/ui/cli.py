@@ -10,6 +10,7 @@ from typing import Any
 
 from workbench.console import EXIT_OK, say, stdout_to_stderr
 from workbench.session.model_args import add_model_args, model_config_from_args
+from workbench.session.scene_args import add_scene_arg, scene_from_args
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -17,7 +18,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from workbench.ui.app import WorkbenchApp
 
     config = LiveConfig(
-        scene=args.scene,
+        scene=scene_from_args(args.scene),
         seed=args.seed,
         model=model_config_from_args(args),
         variant=args.variant,
@@ -64,13 +65,20 @@ def cmd_serve(args: argparse.Namespace) -> int:
 def register(subparsers: Any) -> None:
     """Add ``workbench serve`` to the command line."""
     p = subparsers.add_parser("serve", help="open the browser workbench (a viser app)")
-    p.add_argument("--scene", default="kitchen-v1")
+    add_scene_arg(p)
     p.add_argument("--host", default="127.0.0.1")
     p.add_argument("--port", type=int, default=8080, help="0 picks a free port")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--variant", default="socratic", help="socratic, static, no-std or cot")
     p.add_argument("--speed", type=float, default=1.0, help="pace of the run (10 = no pauses)")
-    p.add_argument("--sessions-dir", help="where sessions are written (default: sessions/)")
-    p.add_argument("--prompts-dir", help="the prompt templates to use and edit (default: prompts/)")
+    p.add_argument(
+        "--sessions-dir",
+        help="where sessions are written (default: $WORKBENCH_SESSIONS_DIR or ./sessions/)",
+    )
+    p.add_argument(
+        "--prompts-dir",
+        help="the prompt templates to use and edit (default: the shipped ones; "
+        "`workbench prompts --copy-to DIR` makes an editable copy)",
+    )
     add_model_args(p)
     p.set_defaults(func=cmd_serve)
