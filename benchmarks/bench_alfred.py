@@ -18,7 +18,7 @@ from pathlib import Path
 from _timing import timed
 
 from workbench.console import stdout_to_stderr
-from workbench.evals.alfred import load_records
+from workbench.session.alfred_records import load_records
 from workbench.evals.alfred_loop import evaluate_alfred, record_task, sample
 from workbench.evals.suite import SuiteEvalConfig, run_task
 from workbench.sim import ROOMS, kind_of
