@@ -454,19 +454,39 @@ class SceneView:
         if on:
             self._follow_camera()
 
-    def home_camera(self, client: Any) -> None:
-        """The overview a new browser tab starts with (then the follow camera, if it is on)."""
+    def home_view(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """Camera position and look-at point of the overview of everything drawn."""
+        if self._bounds is None:
+            return (4.5, -5.5, 6.0), (0.0, 0.0, 0.6)
+        lo, hi = self._bounds
+        centre = (lo + hi) / 2
+        size = float(max(hi[0] - lo[0], hi[1] - lo[1]))
+        eye = centre + np.array([0.25 * size, -0.95 * size, 0.95 * size])
+        return tuple(float(v) for v in eye), (float(centre[0]), float(centre[1]), 0.5)
+
+    def add_caption(self, name: str = "/caption") -> Any:
+        """A text label that travels with the agent (over the middle of the scene if none).
+
+        Returns the label handle; assign ``.text`` to change what it says.
+        """
+        agent = self._links.get(("agent", "base"))
+        if agent is not None and agent.frame is not None:
+            top = self._tops.get("agent", 1.5) - float(agent.pose.translation()[2])
+            return self.scene.add_label(
+                f"{agent.frame.name}/caption", "", position=(0.0, 0.0, top + 0.45)
+            )
         if self._bounds is not None:
             lo, hi = self._bounds
-            centre = (lo + hi) / 2
-            size = float(max(hi[0] - lo[0], hi[1] - lo[1]))
-            client.camera.position = tuple(
-                centre + np.array([0.25 * size, -0.95 * size, 0.95 * size])
-            )
-            client.camera.look_at = (float(centre[0]), float(centre[1]), 0.5)
+            at = ((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, hi[2] + 0.25)
         else:
-            client.camera.position = (4.5, -5.5, 6.0)
-            client.camera.look_at = (0.0, 0.0, 0.6)
+            at = (0.0, 0.0, 1.2)
+        return self.scene.add_label(name, "", position=tuple(float(v) for v in at))
+
+    def home_camera(self, client: Any) -> None:
+        """The overview a new browser tab starts with (then the follow camera, if it is on)."""
+        position, look_at = self.home_view()
+        client.camera.position = position
+        client.camera.look_at = look_at
         if self.follow and self._agent_pose is not None:
             self._last_follow = 0.0
             self._follow_at = None
