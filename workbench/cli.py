@@ -1,4 +1,4 @@
-"""The ``workbench`` command line: run, scenes, prompts (and the commands other modules add).
+"""The ``workbench`` command line: run, scenes, prompts, export (and the commands other modules add).
 
 Exit codes: 0 success, 1 an episode ran but failed its goal, 2 bad input (a one-line reason on
 stderr, no traceback). ``--json`` prints one JSON object on stdout and nothing else there.
@@ -170,6 +170,42 @@ def cmd_prompts(args: argparse.Namespace) -> int:
     return EXIT_OK if all("error" not in r for r in rows) else EXIT_BAD_INPUT
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    source = Path(args.session).expanduser()
+    if not source.exists():
+        raise ConfigError(f"no session at {source}")
+    if args.three_d is None:
+        from workbench.session.export import write_exports
+
+        if not source.is_dir():
+            raise ConfigError(f"{source} is not a session directory")
+        written = write_exports(source)
+        if args.json:
+            print(json.dumps({"files": [str(p) for p in written]}, indent=2))
+        say(f"Wrote {written[0]} and {written[1].name}")
+        return EXIT_OK
+    from dataclasses import asdict
+
+    from workbench.ui.replay3d import export_replay3d
+
+    with stdout_to_stderr():
+        replay = export_replay3d(source, args.three_d)
+    if args.json:
+        print(json.dumps(asdict(replay), indent=2))
+    if not replay.identical:
+        say(
+            f"warning: the rebuilt episode differs from the recording ({replay.divergence}); "
+            "the replay shows the rebuilt one"
+        )
+    say(
+        f"3D replay ({replay.duration_s:.1f} s, {replay.steps} steps): {replay.index} "
+        "(open it in a browser, from disk or any static file server)"
+    )
+    return EXIT_OK
+
+
 Command = Callable[[argparse.Namespace], int]
 
 
@@ -215,6 +251,23 @@ def build_parser() -> argparse.ArgumentParser:
     pr.add_argument("--show", metavar="NAME", help="print one template")
     pr.add_argument("--json", action="store_true")
     pr.set_defaults(func=cmd_prompts)
+
+    ex = sub.add_parser(
+        "export",
+        help="write a session's exports again, or its 3D replay (--3d DIR)",
+        description="Without --3d: rewrite session.json and transcript.md from events.jsonl. "
+        "With --3d DIR: rebuild the episode from its recording and write a 3D replay into DIR "
+        "(index.html plays it in any browser, with nothing else installed). "
+        "Exit 0 written, 2 bad input.",
+    )
+    ex.add_argument(
+        "session", metavar="SESSION_DIR_OR_JSON", help="a session directory (or its session.json)"
+    )
+    ex.add_argument(
+        "--3d", dest="three_d", metavar="DIR", help="write the 3D replay into this folder"
+    )
+    ex.add_argument("--json", action="store_true", help="print what was written as JSON")
+    ex.set_defaults(func=cmd_export)
 
     for register in _extensions():
         register(sub)

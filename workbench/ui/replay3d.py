@@ -142,14 +142,8 @@ def record_scene(motion: EpisodeMotion) -> tuple[bytes, float, int]:
             server.stop()
 
 
-def write_replay3d(motion: EpisodeMotion, out: str | Path) -> Replay3D:
-    """Write the 3D replay of ``motion`` into the folder ``out`` (created if missing).
-
-    Raises:
-        ConfigError: ``out`` is a file, or a folder that holds something other than a replay.
-    """
-    import viser
-
+def _target(out: str | Path) -> Path:
+    """The replay's folder: new, empty, or holding an earlier replay (which is replaced)."""
     target = Path(out).expanduser()
     if target.exists() and not target.is_dir():
         raise ConfigError(f"{target} is a file; give a folder for the 3D replay")
@@ -160,6 +154,18 @@ def write_replay3d(motion: EpisodeMotion, out: str | Path) -> Replay3D:
                 f"{target} already holds other files ({', '.join(foreign[:3])}); "
                 "give a new or empty folder for the 3D replay"
             )
+    return target
+
+
+def write_replay3d(motion: EpisodeMotion, out: str | Path) -> Replay3D:
+    """Write the 3D replay of ``motion`` into the folder ``out`` (created if missing).
+
+    Raises:
+        ConfigError: ``out`` is a file, or a folder that holds something other than a replay.
+    """
+    import viser
+
+    target = _target(out)
     client = _client_html()
     recording, duration, steps = record_scene(motion)
     target.mkdir(parents=True, exist_ok=True)
@@ -191,6 +197,7 @@ def export_replay3d(source: str | Path, out: str | Path) -> Replay3D:
         ConfigError: ``source`` is not a readable session, its world cannot be rebuilt, or
             ``out`` cannot take the replay.
     """
+    _target(out)
     return write_replay3d(record_motion(source), out)
 
 
