@@ -177,6 +177,20 @@ def test_export_downloads_a_session_that_loads_back(app: WorkbenchApp, tmp_path:
     assert any(e.kind == "plan" for e in export.events)
 
 
+def test_3d_replay_button_writes_the_replay_and_offers_a_zip(app: WorkbenchApp) -> None:
+    plan(app, "Put the apple on the dining table")
+    click(app.run_panel.run_button)
+    wait_for(lambda: status(app) in ("succeeded", "failed"), what="the run to end")
+    app.wait_idle()
+    click(app.sessions.replay_button)
+    replay = app.sessions.last_replay
+    assert replay is not None and replay.identical and replay.steps >= 2
+    assert replay.index == app.live.session_dir / "replay3d" / "index.html"
+    assert replay.index.is_file()
+    assert not app.sessions.replay_button.disabled
+    assert any(title == "3D replay written" for title, _, _ in app.notices)
+
+
 def test_past_session_opens_read_only_with_a_timeline(app: WorkbenchApp) -> None:
     plan(app)
     click(app.run_panel.reset_button)

@@ -1,4 +1,5 @@
-"""The Sessions panel: Export, the recent sessions, and a read-only viewer with a timeline.
+"""The Sessions panel: Export, 3D replay, the recent sessions, and a read-only viewer with a
+timeline.
 
 The viewer reads a session's ``events.jsonl`` and frames from disk; it never touches the live
 session, so a past session can be scrubbed while another one runs.
@@ -217,6 +218,11 @@ class SessionsPanel:
         self.export_button = gui.add_button(
             "Export", hint="download session.json, transcript.md and the frames (zip)"
         )
+        self.replay_button = gui.add_button(
+            "3D replay",
+            hint="rebuild the episode and download it as a 3D replay that opens in any browser "
+            "(a zip; it is also written to the session's replay3d/ folder)",
+        )
         self.recent = gui.add_dropdown(
             "Recent sessions", options=["(none yet)"], initial_value="(none yet)"
         )
@@ -226,7 +232,10 @@ class SessionsPanel:
         self.viewer = SessionViewer(gui)
         self._paths: dict[str, Path] = {}
         self.last_export: tuple[str, bytes] | None = None
+        self.last_replay: Any = None
+        """The last :class:`~workbench.ui.replay3d.Replay3D` written from this panel."""
         self.export_button.on_click(self._on_export)
+        self.replay_button.on_click(self._on_replay)
         self.open_button.on_click(self._on_open)
         self.refresh_button.on_click(lambda _: self.refresh())
         self.refresh()
@@ -263,6 +272,39 @@ class SessionsPanel:
         clients = [event.client] if event.client is not None else []
         for c in clients:
             c.send_file_download(name, data, save_immediately=True)
+
+    def _on_replay(self, event: Any) -> None:
+        """Write the current session's 3D replay into its ``replay3d/`` folder and offer it.
+
+        The episode is rebuilt in a world of its own (not the live one), so this runs in
+        viser's worker thread without touching the live session.
+        """
+        from workbench.ui.replay3d import export_replay3d, zip_replay3d
+
+        directory = self.current()
+        if directory is None or not (directory / "events.jsonl").is_file():
+            self.notify(event.client, "Nothing to replay", "plan an instruction first", "warning")
+            return
+        self.replay_button.disabled = True
+        try:
+            replay = export_replay3d(directory, directory / "replay3d")
+            name, data = zip_replay3d(replay.directory, replay.session_id)
+        except WorkbenchError as e:
+            self.notify(event.client, "3D replay failed", str(e), "error")
+            return
+        finally:
+            self.replay_button.disabled = False
+        self.last_replay = replay
+        note = "" if replay.identical else f" The rebuilt episode differs: {replay.divergence}."
+        self.notify(
+            event.client,
+            "3D replay written",
+            f"{replay.index} ({replay.duration_s:.1f} s, {replay.steps} steps); open index.html "
+            f"in any browser.{note}",
+            "info" if replay.identical else "warning",
+        )
+        if event.client is not None:
+            event.client.send_file_download(name, data, save_immediately=True)
 
     def _on_open(self, event: Any) -> None:
         path = self._paths.get(self.recent.value)
