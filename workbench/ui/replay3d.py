@@ -116,10 +116,16 @@ def record_scene(motion: EpisodeMotion) -> tuple[bytes, float, int]:
         caption = view.add_caption()
         caption.text = f"instruction: {motion.instruction}"
         recorder = server.get_scene_serializer()
-        steps = 0
+        steps, duration = 0, 0.0
+
+        def wait(seconds: float) -> None:
+            nonlocal duration
+            recorder.insert_sleep(seconds)
+            duration += seconds
+
         for item in motion.timeline:
             if isinstance(item, Frame):
-                recorder.insert_sleep(FRAME_DT)
+                wait(FRAME_DT)
                 view.apply(item.bodies, item.joints, item.target)
             elif isinstance(item, StepStarted):
                 steps += 1
@@ -128,15 +134,14 @@ def record_scene(motion: EpisodeMotion) -> tuple[bytes, float, int]:
             elif isinstance(item, StepFinished):
                 view.show_parts(item.parts)
                 caption.text = _outcome(item)
-                recorder.insert_sleep(STEP_PAUSE_S)
+                wait(STEP_PAUSE_S)
             elif isinstance(item, Injected):
                 caption.text = f"{caption.text} · injected {item.kind}: {item.detail}"
             elif isinstance(item, Ended):
                 verdict = "succeeded" if item.success else "failed"
                 caption.text = f"episode {verdict} ({item.stop_reason}): {motion.instruction}"
-        recorder.insert_sleep(END_HOLD_S)
-        duration = recorder._time
-        return recorder.serialize(), float(duration), steps
+        wait(END_HOLD_S)
+        return recorder.serialize(), duration, steps
     finally:
         with contextlib.redirect_stdout(io.StringIO()):
             server.stop()
