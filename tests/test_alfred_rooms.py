@@ -324,3 +324,16 @@ def test_a_laptop_closes_and_opens_as_object_state(rooms: RoomWorlds) -> None:
     assert world.execute(sg("Pickup", "Laptop")).success
     assert world.execute(sg("Open", "Laptop")).success  # the one in hand
     assert world.state.objects[out.instance].open
+
+
+@needs_data
+def test_a_record_session_records_its_room_and_replays_identically(tmp_path: Path) -> None:
+    from workbench.session.replay import replay_session
+
+    task = record_task(load_records(DATA)[REAL["bedroom"]])
+    row = run_task(task, SuiteEvalConfig(suite="alfred:test", sessions_dir=str(tmp_path)))
+    assert row["success"]
+    session = next(tmp_path.rglob("events.jsonl")).parent
+    started = json.loads(session.joinpath("events.jsonl").read_text().splitlines()[0])
+    assert started["config"]["room"]["room"] == "bedroom"
+    assert replay_session(session).identical

@@ -53,6 +53,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     config = EpisodeConfig(
         scene=task.scene if task else scene,
         seed=args.seed if args.seed is not None else (task.seed if task else 0),
+        room=task.layout if task is not None else None,
         instruction=instruction,
         task_id=task.id if task else None,
         goal=task.goal if task and args.instruction is None else None,

@@ -129,6 +129,7 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     ecfg = EpisodeConfig(
         scene=task.scene,
         seed=task.seed + cfg.seed,
+        room=task.layout,
         instruction=task.instruction,
         task_id=task.id,
         goal=task.goal,

@@ -154,7 +154,8 @@ def record_motion(source: str | Path) -> EpisodeMotion:
     Raises:
         ConfigError: ``source`` is not a readable session, or its world cannot be rebuilt.
     """
-    from workbench.sim import load_world
+    from workbench.session.replay import episode_config_from_session
+    from workbench.session.runner import build_world
 
     path = Path(source).expanduser()
     if not path.exists():
@@ -166,12 +167,7 @@ def record_motion(source: str | Path) -> EpisodeMotion:
     config = start.config
     scene = str(config.get("scene", ""))
     try:
-        world = load_world(
-            scene,
-            width=int(config.get("width", 320)),
-            height=int(config.get("height", 240)),
-            seed=int(config.get("seed", 0)),
-        )
+        world = build_world(episode_config_from_session(config, path))
     except WorkbenchError as e:
         raise ConfigError(f"{path}: the recorded scene cannot be rebuilt ({e})") from None
     try:

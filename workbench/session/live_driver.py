@@ -193,6 +193,7 @@ class EpisodeDriver:
         episode = EpisodeConfig(
             scene=self.host.scene,
             seed=self.host.seed,
+            room=task.layout if task is not None else None,
             instruction=instruction,
             task_id=task.id if task is not None else None,
             goal=task.goal if task is not None else None,

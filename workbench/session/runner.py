@@ -83,6 +83,10 @@ class EpisodeConfig(BaseModel):
     """The file of a scene of one's own (``--scene FILE.yaml``) that ``scene`` is registered from;
     recorded so that replay can rebuild it. ``None`` for a shipped scene."""
     seed: int = 0
+    room: dict[str, Any] | None = None
+    """The environment of an ALFRED record the episode runs in (``room``, ``scene_objects``,
+    ``receptacles``, ``sources``), from which the scene's kind builds the world; recorded so
+    that replay and the 3D export rebuild that room. The planner never sees it."""
     instruction: str
     task_id: str | None = None
     goal: Goal | None = None
@@ -101,6 +105,24 @@ class EpisodeConfig(BaseModel):
     fewshot: dict[str, Any] | None = None
     """How the few-shot variant's examples were chosen (shots, pool, retriever); recorded
     here, while the examples provider itself is handed to the runner by its caller."""
+
+
+def build_world(config: EpisodeConfig) -> World:
+    """The world an episode's config describes: its scene, or the record's room built over it.
+
+    Raises:
+        ConfigError: an unknown scene, or a room its kind cannot build.
+    """
+    from workbench.sim import kind_of, load_world
+
+    if config.room is None:
+        return load_world(config.scene, width=config.width, height=config.height, seed=config.seed)
+    rooms = kind_of(config.scene).rooms
+    if rooms is None:
+        raise ConfigError(f"scene {config.scene!r} builds no rooms from records")
+    world = rooms(width=config.width, height=config.height).get(config.room)
+    world.reset(config.seed)
+    return world
 
 
 def check_instruction(text: str) -> str:
@@ -230,11 +252,7 @@ class EpisodeRunner:
         self.prompts = PromptLibrary(config.prompts_dir)
         self.prompts.validate_all()
         if world is None:
-            from workbench.sim import load_world
-
-            world = load_world(
-                config.scene, width=config.width, height=config.height, seed=config.seed
-            )
+            world = build_world(config)
         self._check_failure_kinds(world)
         self.world = world
         self.model = model or build_model(config.model)
