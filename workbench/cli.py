@@ -24,6 +24,7 @@ from workbench.console import (
 )
 from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.session.model_args import add_model_args, model_config_from_args
+from workbench.session.planner_args import add_planner_args, planner_from_args
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -42,6 +43,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         task, world = _alfred_task(args)
     else:
         task = find_task(args.task, args.scene) if args.task else None
+    planner = planner_from_args(args)
     fewshot = fewshot_from_args(args)
     instruction = (
         args.instruction if args.instruction is not None else (task.instruction if task else None)
@@ -54,7 +56,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         instruction=instruction,
         task_id=task.id if task else None,
         goal=task.goal if task and args.instruction is None else None,
-        variant=args.variant,
+        variant=planner,
         model=model_config_from_args(args),
         inject=args.inject or [],
         max_replans=args.max_replans,
@@ -191,9 +193,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--record", metavar="ID_OR_INDEX", help="which record of --alfred's file")
     run.add_argument("--seed", type=int)
-    run.add_argument(
-        "--variant", default="socratic", help="socratic, static, no-std, cot or llm-planner"
-    )
+    add_planner_args(run)
     run.add_argument(
         "--inject", action="append", metavar="KIND[@N]", help="arm a failure (repeatable)"
     )

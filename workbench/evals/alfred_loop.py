@@ -57,11 +57,9 @@ def evaluate_alfred(
     executor: Executor | None = None,
 ) -> dict[str, Any]:
     """Run every record closed-loop in its room; the report with SR/GC by task type and room."""
-    from workbench.planner.variants import VARIANTS
+    from workbench.evals.fewshot import FewShotConfig, check_fewshot, needs_examples
 
-    if VARIANTS.get(cfg.variant).examples:
-        from workbench.evals.fewshot import FewShotConfig, check_fewshot
-
+    if needs_examples(cfg.variant):
         check_fewshot(cfg.fewshot or FewShotConfig())
     tasks = alfred_tasks(records)
     t0 = time.perf_counter()

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 from workbench.console import ProgressBar
 from workbench.core.errors import ConfigError
 from workbench.session.model_args import add_model_args, model_config_from_args
+from workbench.session.planner_args import add_planner_args, planner_from_args
 
 if TYPE_CHECKING:
     from workbench.evals.suite import Executor
@@ -53,7 +54,7 @@ def cmd_plans(args: argparse.Namespace) -> int:
     if model.get("provider") == "offline":
         model["knife_habit"] = args.knife_habit
     cfg = PlanEvalConfig(
-        variant=args.variant,
+        variant=planner_from_args(args),
         model=model,
         prompts_dir=args.prompts_dir,
         fewshot=fewshot_from_args(args),
@@ -79,7 +80,7 @@ def cmd_suite(args: argparse.Namespace) -> int:
 
     cfg = SuiteEvalConfig(
         suite=args.suite,
-        variant=args.variant,
+        variant=planner_from_args(args),
         model=_model_dict(args),
         seed=args.seed,
         inject_rate=args.inject_rate,
@@ -110,7 +111,7 @@ def cmd_alfred(args: argparse.Namespace) -> int:
     records = sample(load_records(args.dataset, args.limit), args.sample)
     cfg = SuiteEvalConfig(
         suite=f"alfred:{Path(args.dataset).name}",
-        variant=args.variant,
+        variant=planner_from_args(args),
         model=_model_dict(args),
         seed=args.seed,
         inject_rate=args.inject_rate,
@@ -142,9 +143,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 def _common(p: argparse.ArgumentParser) -> None:
     from workbench.evals.fewshot import add_fewshot_args
 
-    p.add_argument(
-        "--variant", default="socratic", help="socratic, static, no-std, cot, llm-planner"
-    )
+    add_planner_args(p)
     p.add_argument("--workers", type=int, default=1)
     p.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
     p.add_argument("--report", metavar="DIR", help="write report.json, report.md and a PNG chart")

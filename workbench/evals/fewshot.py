@@ -216,6 +216,13 @@ class ExampleRetriever:
         return "\n\n".join(render_example(r) for r, _ in self.nearest(instruction))
 
 
+def needs_examples(planner: str) -> bool:
+    """Whether ``planner`` (an id or a spec) shows the Task Planner retrieved examples."""
+    from workbench.planner.registry import PLANNERS
+
+    return PLANNERS.needs_examples(planner)
+
+
 def add_fewshot_args(p: Any) -> None:
     """``--shots N``, ``--examples FILE`` and ``--retriever`` (for the llm-planner variant)."""
     p.add_argument(
@@ -241,14 +248,15 @@ def add_fewshot_args(p: Any) -> None:
 
 def fewshot_from_args(args: Any) -> FewShotConfig | None:
     """The few-shot settings for the chosen variant (``None`` for zero-shot variants)."""
-    from workbench.planner.variants import VARIANTS
+    from workbench.session.planner_args import planner_from_args
 
-    uses = VARIANTS.get(args.variant).examples
+    planner = planner_from_args(args)
+    uses = needs_examples(planner)
     given = args.shots is not None or args.examples is not None
     if not uses:
         if given:
             raise ConfigError(
-                f"--shots/--examples apply to the llm-planner variant, not {args.variant!r}"
+                f"--shots/--examples apply to the llm-planner variant, not {planner!r}"
             )
         return None
     cfg = FewShotConfig(

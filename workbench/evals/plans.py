@@ -19,7 +19,12 @@ from workbench.core.errors import LLMConfigError, LLMError, PlanParseError
 from workbench.core.events import LLMResponse
 from workbench.core.types import Subgoal, Vocabulary
 from workbench.evals.alfred import TASK_TYPES, alfred_vocabulary
-from workbench.evals.fewshot import ExampleRetriever, FewShotConfig, check_fewshot
+from workbench.evals.fewshot import (
+    ExampleRetriever,
+    FewShotConfig,
+    check_fewshot,
+    needs_examples,
+)
 from workbench.evals.metrics import (
     as_triples,
     difference,
@@ -29,8 +34,9 @@ from workbench.evals.metrics import (
     substitutions,
 )
 from workbench.llm.pricing import sum_costs
-from workbench.planner.loop import ExamplesProvider, SocraticLoop, StepView
-from workbench.planner.variants import VARIANTS
+from workbench.planner.context import PlannerContext
+from workbench.planner.protocol import ExamplesProvider, StepView
+from workbench.planner.registry import PLANNERS
 from workbench.prompts import PromptLibrary
 from workbench.session.alfred_records import AlfredRecord
 
@@ -60,7 +66,7 @@ class PlanEvalConfig:
 
 def make_examples(variant: str, fewshot: FewShotConfig | None) -> ExamplesProvider | None:
     """The examples provider a variant needs (``None`` for the zero-shot variants)."""
-    if not VARIANTS.get(variant).examples:
+    if not needs_examples(variant):
         return None
     return ExampleRetriever.from_config(fewshot or FewShotConfig()).render
 
@@ -93,19 +99,17 @@ def evaluate_record(
         if isinstance(e, LLMResponse):
             responses.append(e)
 
-    loop = SocraticLoop(
-        model,
-        PromptLibrary(cfg.prompts_dir),
-        VARIANTS.get(cfg.variant),
-        _VocabularyOnly(vocab),
-        emit,
-        examples=examples,
+    planner = PLANNERS.build(
+        cfg.variant,
+        PlannerContext(
+            model, PromptLibrary(cfg.prompts_dir), _VocabularyOnly(vocab), emit, examples=examples
+        ),
     )
     expert = as_triples(record.expert_subgoals)
     pred: list[tuple[str, str, str | None]] | None
     error = None
     try:
-        plan = loop.decompose_and_plan(record.instruction)
+        plan = planner.plan(record.instruction)
         pred = [sg.as_triple() for sg in plan.subgoals]
     except PlanParseError as e:
         pred, error = None, str(e)
@@ -144,7 +148,7 @@ def evaluate_plans(
     progress: Callable[[int, int], None] | None = None,
 ) -> dict[str, Any]:
     """Evaluate every record; returns the report (headline figures, breakdowns, episodes)."""
-    if VARIANTS.get(cfg.variant).examples:
+    if needs_examples(cfg.variant):
         check_fewshot(cfg.fewshot or FewShotConfig())
     t0 = time.perf_counter()
     results: list[dict[str, Any]] = []
@@ -206,7 +210,7 @@ def build_report(
         "model": cfg.model or {"provider": "offline"},
         **(
             {"fewshot": asdict(cfg.fewshot or FewShotConfig())}
-            if VARIANTS.get(cfg.variant).examples
+            if needs_examples(cfg.variant)
             else {}
         ),
         "n": len(results),

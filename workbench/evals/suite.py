@@ -223,11 +223,9 @@ def evaluate_suite(
         workers: Processes for the local executor (ignored when ``executor`` is given).
         executor: Where the episodes run; :func:`run_local` with ``workers`` when omitted.
     """
-    from workbench.planner.variants import VARIANTS
+    from workbench.evals.fewshot import check_fewshot, needs_examples
 
-    if VARIANTS.get(cfg.variant).examples:
-        from workbench.evals.fewshot import check_fewshot
-
+    if needs_examples(cfg.variant):
         check_fewshot(cfg.fewshot or FewShotConfig())
     todo = list(tasks) if tasks is not None else suite_tasks(cfg.suite)
     t0 = time.perf_counter()

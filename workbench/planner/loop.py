@@ -11,23 +11,14 @@ and what the camera sees, never the simulator's reason for a failure.
 
 from __future__ import annotations
 
-import base64
 import difflib
 import re
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any, Protocol
 
-import cv2
-
-from workbench.core.errors import CancelledError, ConfigError, LLMError, PlanParseError
+from workbench.core.errors import CancelledError, ConfigError, PlanParseError
 from workbench.core.events import (
     Feedback,
-    LLMChunk,
-    LLMFailed,
-    LLMRequest,
-    LLMResponse,
     Notice,
     PlanEvent,
     QAEvent,
@@ -35,16 +26,33 @@ from workbench.core.events import (
     Revision,
     ValidityVerdict,
 )
-from workbench.core.types import Observation, Plan, QAPair, Subgoal, Vocabulary
-from workbench.llm.protocol import ChatModel, ChatRequest, ImagePart, Message, TextPart
+from workbench.core.types import Plan, Subgoal
+from workbench.llm.protocol import ChatModel
+from workbench.planner.context import PlannerContext, encode_jpeg, vocabulary_variables
 from workbench.planner.grounding import Grounder
 from workbench.planner.parsing import ParsedPlan, parse_plan, parse_qa, parse_verdict
+from workbench.planner.protocol import (
+    Emit,
+    ExamplesProvider,
+    Limits,
+    LoopState,
+    PlannerEnv,
+    StepView,
+)
 from workbench.planner.variants import Variant
 from workbench.prompts import PromptLibrary
 
-Emit = Callable[[Any], None]
-ExamplesProvider = Callable[[str], str]
-"""Instruction → the solved examples to show the Task Planner, as prompt text (few-shot variants)."""
+__all__ = [
+    "Emit",
+    "ExamplesProvider",
+    "Limits",
+    "LoopState",
+    "PlannerEnv",
+    "SocraticLoop",
+    "StepView",
+    "describe_changes",
+    "encode_jpeg",
+]
 
 _NOTHING_LEFT = re.compile(
     r"\b(no (more |further )?(steps?|subgoals?) (remain|left|are needed)|nothing (is )?left to do|"
@@ -53,70 +61,8 @@ _NOTHING_LEFT = re.compile(
 )
 
 
-@dataclass(frozen=True)
-class Limits:
-    """Bounds that turn a stuck episode into a clean failure."""
-
-    max_retries: int = 2
-    """Redos of one subgoal after a *valid* verdict before re-planning instead."""
-    max_replans: int = 8
-    max_steps: int = 80
-    """Subgoal executions in all (successful or not)."""
-    max_failures: int = 10
-    """Failed executions in all (ALFRED ends an episode after 10 failed actions)."""
-
-
-@dataclass
-class StepView:
-    """What the planner learns from executing a subgoal."""
-
-    success: bool
-    observation: Observation
-    frame_path: str | None = None
-
-
-class PlannerEnv(Protocol):
-    """The world as the planner may see it (the runner adapts a :class:`World` to this)."""
-
-    def vocabulary(self) -> Vocabulary: ...
-
-    def execute(
-        self, subgoal: Subgoal, index: int, attempt: int, plan_version: int
-    ) -> StepView: ...
-
-
-def encode_jpeg(rgb: Any, quality: int = 85) -> bytes:
-    ok, buf = cv2.imencode(
-        ".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality]
-    )
-    if not ok:  # pragma: no cover - opencv always encodes a uint8 image
-        raise ValueError("frame could not be encoded")
-    return buf.tobytes()
-
-
-@dataclass
-class LoopState:
-    instruction: str = ""
-    plan: Plan | None = None
-    index: int = 0
-    qa: list[QAPair] = field(default_factory=list)
-    observed: set[str] = field(default_factory=set)
-    held: str | None = None
-    attempt: int = 1
-    replans: int = 0
-    redos: int = 0
-    steps: int = 0
-    failures: int = 0
-    llm_calls: int = 0
-    tokens: int = 0
-    finished: bool = False
-    completed: bool = False
-    stop_reason: str = ""
-    completed_steps: list[Subgoal] = field(default_factory=list)
-
-
 class SocraticLoop:
-    """One episode of the Socratic Planner over a :class:`PlannerEnv`."""
+    """One episode of the Socratic Planner over a :class:`PlannerEnv` (a :class:`Planner`)."""
 
     def __init__(
         self,
@@ -135,6 +81,9 @@ class SocraticLoop:
                 f"variant {variant.id!r} shows the Task Planner retrieved examples: "
                 "give the loop an examples provider"
             )
+        self.context = PlannerContext(
+            model, prompts, env, emit, limits or Limits(), vision_model, cancel, examples
+        )
         self.examples = examples
         self.model = model
         self.vision_model = vision_model or model
@@ -142,88 +91,37 @@ class SocraticLoop:
         self.variant = variant
         self.env = env
         self.emit = emit
-        self.limits = limits or Limits()
+        self.limits = self.context.limits
         self.cancel = cancel
         self.vocab = env.vocabulary()
         self.grounder = Grounder(self.vocab.object_types)
         self.state = LoopState()
-        self._call_id = 0
+        self._call = self.context.calls(self.state)
 
-    # -- LLM calls -------------------------------------------------------------------------
+    @classmethod
+    def from_context(cls, context: PlannerContext, variant: Variant) -> SocraticLoop:
+        """The loop with ``variant``'s prompts, built from a planner context."""
+        c = context
+        return cls(
+            c.model,
+            c.prompts,
+            variant,
+            c.env,
+            c.emit,
+            c.limits,
+            c.vision_model,
+            c.cancel,
+            c.examples,
+        )
+
     def _base_vars(self) -> dict[str, str]:
-        return {
-            "actions": ", ".join(self.vocab.actions),
-            "objects": ", ".join(self.vocab.object_types),
-            "rules": self.vocab.rules.strip() or "(none)",
-        }
-
-    def _call(
-        self,
-        purpose: str,
-        template: str,
-        variables: dict[str, str],
-        view: StepView | None = None,
-    ) -> str:
-        tpl = self.prompts.get(template)
-        wanted = {k: v for k, v in variables.items() if k in tpl.placeholders}
-        text = tpl.render(wanted)
-        content: list[TextPart | ImagePart] = [TextPart(text=text)]
-        logged: list[dict[str, Any]] = [{"role": "user", "text": text}]
-        if view is not None:
-            jpeg = base64.b64encode(encode_jpeg(view.observation.rgb)).decode("ascii")
-            content.append(ImagePart(jpeg_b64=jpeg, detections=view.observation.detections))
-            logged.append({"role": "user", "image": view.frame_path or "(frame)"})
-        request = ChatRequest(
-            purpose=purpose,
-            template=tpl.name,
-            template_hash=tpl.hash,
-            messages=[Message(role="user", content=content)],
-            inputs=wanted,
-            vision=view is not None,
-            domain=self.vocab.kind,
-        )
-        model = self.vision_model if view is not None else self.model
-        self._call_id += 1
-        call_id = self._call_id
-        self.emit(
-            LLMRequest(
-                call_id=call_id,
-                purpose=purpose,
-                template=tpl.name,
-                template_hash=tpl.hash,
-                model=model.name,
-                inputs=wanted,
-                messages=logged,
-            )
-        )
-
-        def on_chunk(piece: str) -> None:
-            self.emit(LLMChunk(call_id=call_id, purpose=purpose, text=piece))
-
-        try:
-            completion = model.generate(request, on_chunk=on_chunk, cancel=self.cancel)
-        except (LLMError, CancelledError) as e:
-            self.emit(LLMFailed(call_id=call_id, purpose=purpose, error=str(e)))
-            raise
-        self.state.llm_calls += 1
-        self.state.tokens += completion.usage.total_tokens
-        self.emit(
-            LLMResponse(
-                call_id=call_id,
-                purpose=purpose,
-                text=completion.text,
-                model=completion.model or model.name,
-                prompt_tokens=completion.usage.prompt_tokens,
-                completion_tokens=completion.usage.completion_tokens,
-                tokens_estimated=completion.usage.estimated,
-                latency_s=completion.latency_s,
-                cached=completion.cached,
-                cost_usd=completion.cost_usd,
-            )
-        )
-        return completion.text
+        return vocabulary_variables(self.vocab)
 
     # -- planning --------------------------------------------------------------------------
+    def plan(self, instruction: str) -> Plan:
+        """The :class:`Planner` protocol's name for :meth:`decompose_and_plan`."""
+        return self.decompose_and_plan(instruction)
+
     def decompose_and_plan(self, instruction: str) -> Plan:
         """STD (unless the variant skips it) and the Task Planner: the initial plan."""
         st = self.state

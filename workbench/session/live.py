@@ -59,7 +59,9 @@ from workbench.session.live_items import (
     Status,
     StatusChanged,
     WorldShown,
+    describe_planner,
     failure_kinds,
+    planner_ids,
     scene_ids,
 )
 from workbench.session.live_world import WorldFactory, default_world_factory
@@ -186,16 +188,27 @@ class LiveSession:
         return self.episode.session_dir if self.episode else None
 
     # -- commands (any thread; they never block) ---------------------------------------------
-    def plan(self, instruction: str, model: ModelConfig | None = None) -> None:
+    def plan(
+        self, instruction: str, model: ModelConfig | None = None, planner: str | None = None
+    ) -> None:
         """Open a new episode for ``instruction`` and plan it (self-QA, then the Task Planner).
 
         Args:
             instruction: what the robot should do.
             model: a backend to switch to first (built on the runner thread; if it cannot be
                 built, the Plan stops with a notice and nothing else changes).
+            planner: the planner for this episode (a registered id or a spec); the
+                configured one (``config.variant``) when omitted.
         """
         if model is not None:
             check_backend(model)
+        if planner is not None:
+            from workbench.planner.registry import PLANNERS
+
+            try:
+                planner = PLANNERS.spec(planner)
+            except ConfigError as e:
+                raise CommandRefused(str(e)) from None
         try:
             text = check_instruction(instruction if isinstance(instruction, str) else "")
         except ConfigError as e:
@@ -204,7 +217,7 @@ class LiveSession:
         with self._lock:
             check_can_plan(self.status, c.plan_pending)
             c.plan_pending = True
-            c.put("plan", (text, model))
+            c.put("plan", (text, model, planner))
         self._fanout.set_status(Status.PLANNING, "starting")
 
     def step(self) -> None:
@@ -298,4 +311,6 @@ __all__ = [
     "Status",
     "StatusChanged",
     "WorldShown",
+    "describe_planner",
+    "planner_ids",
 ]

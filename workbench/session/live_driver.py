@@ -173,7 +173,7 @@ class EpisodeDriver:
             self._notice("no scene is loaded", "error")
             self._set_status(Status.IDLE, "no scene loaded")
             return
-        instruction, wanted = cmd.arg
+        instruction, wanted, planner = cmd.arg
         switch = wanted is not None and _comparable(wanted) != _comparable(self.host.model_config)
         if switch and not self.host.build_model(wanted):
             self._set_status(Status.IDLE, "the backend could not be used")
@@ -196,7 +196,7 @@ class EpisodeDriver:
             instruction=instruction,
             task_id=task.id if task is not None else None,
             goal=task.goal if task is not None else None,
-            variant=cfg.variant,
+            variant=planner or cfg.variant,
             model=self.host.model_config,
             inject=list(self._pending_injections),
             max_replans=cfg.max_replans,

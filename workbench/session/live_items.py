@@ -122,6 +122,7 @@ class LiveConfig:
     seed: int = 0
     model: ModelConfig = field(default_factory=ModelConfig)
     variant: str = "socratic"
+    """The planner a Plan uses unless it names another (an id or a spec, as ``--planner``)."""
     sessions_root: Path | None = None
     """Where episodes are written (``sessions/`` of the repository when ``None``)."""
     prompts_dir: str | None = None
@@ -166,3 +167,21 @@ def failure_kinds() -> list[str]:
 
 def scene_ids() -> list[str]:
     return list(SCENES.keys())
+
+
+def planner_ids(also: str | None = None) -> list[str]:
+    """Every registered planner, for the Planner menu (``also``, e.g. a ``--planner`` spec, last)."""
+    from workbench.planner.registry import PLANNERS
+
+    ids = PLANNERS.ids()
+    return ids + [also] if also and also not in ids else ids
+
+
+def describe_planner(planner: str) -> str:
+    """One line about a planner, for the browser ('' when it cannot be loaded)."""
+    from workbench.planner.registry import PLANNERS
+
+    try:
+        return PLANNERS.describe(planner)
+    except WorkbenchError:
+        return ""

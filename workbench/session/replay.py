@@ -34,7 +34,7 @@ from workbench.core.events import (
     SubgoalFinished,
 )
 from workbench.llm.replay import ReplayModel
-from workbench.planner.variants import VARIANTS
+from workbench.planner.registry import PLANNERS
 from workbench.session.export import load_export
 from workbench.session.runner import EpisodeConfig, EpisodeRunner, ModelConfig, build_model
 
@@ -295,7 +295,7 @@ def replay_session(
     assert isinstance(model, ReplayModel)
     recorded = trace(export.events)
     extra: dict[str, Any] = {}
-    if getattr(VARIANTS.get(config.variant), "examples", False):
+    if PLANNERS.needs_examples(config.variant):
         extra["examples"] = _recorded_examples(model)
     with tempfile.TemporaryDirectory(prefix="workbench-replay-") as tmp:
         session_dir = Path(out) if out is not None else Path(tmp) / "replay"

@@ -41,8 +41,9 @@ from workbench.core.types import Goal, GoalReport, Subgoal, Vocabulary
 from workbench.core.world import MotionFrame, World
 from workbench.llm.pricing import sum_costs
 from workbench.llm.protocol import ChatModel
-from workbench.planner.loop import ExamplesProvider, Limits, SocraticLoop, StepView, encode_jpeg
-from workbench.planner.variants import VARIANTS
+from workbench.planner.context import PlannerContext, encode_jpeg
+from workbench.planner.protocol import ExamplesProvider, Limits, Planner, StepView
+from workbench.planner.registry import PLANNERS
 from workbench.prompts import PromptLibrary
 from workbench.session.export import write_exports
 from workbench.session.goals import goal_for_instruction
@@ -84,6 +85,9 @@ class EpisodeConfig(BaseModel):
     task_id: str | None = None
     goal: Goal | None = None
     variant: str = "socratic"
+    """The planner: a registered id (``socratic``, ``static``, ..., an entry point's name) or a
+    spec (``package.module:Factory``, ``/abs/path/file.py:Factory``); see
+    :mod:`workbench.planner.registry`."""
     model: ModelConfig = Field(default_factory=ModelConfig)
     inject: list[str] = Field(default_factory=list)
     inject_rate: float = Field(default=0.0, ge=0.0, le=1.0)
@@ -190,8 +194,8 @@ class EpisodeRunner:
         instruction = check_instruction(config.instruction)
         if instruction != config.instruction:
             config = config.model_copy(update={"instruction": instruction})
-        self.variant = VARIANTS.get(config.variant)
-        if self.variant.examples and examples is None:
+        PLANNERS.get(config.variant)
+        if PLANNERS.needs_examples(config.variant) and examples is None:
             raise ConfigError(
                 f"variant {config.variant!r} needs retrieved examples "
                 "(run it with `workbench run|eval ... --variant llm-planner [--shots N]`)"
@@ -219,7 +223,8 @@ class EpisodeRunner:
         )
         self.log = SessionLog(directory, sid)
         self.vocab = world.vocabulary()
-        self.loop: SocraticLoop | None = None
+        self.loop: Planner | None = None
+        """The episode's planner (built by :meth:`start`)."""
         self.goal: Goal | None = None
         self.result: dict[str, Any] | None = None
         self.error: WorkbenchError | None = None
@@ -283,25 +288,27 @@ class EpisodeRunner:
         for kind, at in self.injections:
             self.world.arm_failure(kind, at)
             self.log.emit(FailureArmed(failure_kind=kind, at_step=at))
-        self.loop = SocraticLoop(
+        context = PlannerContext(
             self.model,
             self.prompts,
-            self.variant,
             _PlannerEnv(self),
             self.log.emit,
             Limits(cfg.max_retries, cfg.max_replans, cfg.max_steps, cfg.max_failures),
             cancel=self.cancel,
             examples=self.examples,
         )
+        self.loop = PLANNERS.build(cfg.variant, context)
 
     def plan(self) -> None:
         self.start()
         assert self.loop is not None
-        self.loop.decompose_and_plan(self.config.instruction)
+        self.loop.plan(self.config.instruction)
 
     def step(self) -> bool:
         """One subgoal (with VSR); False when the episode is over."""
         assert self.loop is not None
+        if self.cancel.is_set():
+            raise CancelledError("stopped by the person")
         return self.loop.step()
 
     def _maybe_inject(self) -> None:
@@ -402,8 +409,8 @@ class EpisodeRunner:
         """Plan and execute to the end; a failing model or unusable output ends it cleanly."""
         try:
             self.plan()
-            assert self.loop is not None
-            self.loop.run()
+            while self.step():
+                pass
             return self.finish()
         except (LLMError, PlanParseError, PromptError) as e:
             self.error = e

@@ -14,6 +14,7 @@ from typing import Any
 
 from workbench.console import EXIT_OK, say, stdout_to_stderr
 from workbench.session.model_args import add_model_args, model_config_from_args
+from workbench.session.planner_args import add_planner_args, planner_from_args
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -24,7 +25,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         scene=args.scene,
         seed=args.seed,
         model=model_config_from_args(args),
-        variant=args.variant,
+        variant=planner_from_args(args),
         sessions_root=Path(args.sessions_dir) if args.sessions_dir else None,
         prompts_dir=args.prompts_dir,
         speed=args.speed,
@@ -75,7 +76,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--host", default="127.0.0.1")
     p.add_argument("--port", type=int, default=8080, help="0 picks a free port")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--variant", default="socratic", help="socratic, static, no-std or cot")
+    add_planner_args(p)
     p.add_argument("--speed", type=float, default=1.0, help="pace of the run (10 = no pauses)")
     p.add_argument("--sessions-dir", help="where sessions are written (default: sessions/)")
     p.add_argument("--prompts-dir", help="the prompt templates to use and edit (default: prompts/)")

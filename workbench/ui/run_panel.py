@@ -1,4 +1,8 @@
-"""The Run panel: scene and backend, the instruction, the loop's buttons, speed, injection, status.
+"""The Run panel: scene, backend and planner, the instruction, the loop's buttons, speed,
+injection, status.
+
+The Planner menu lists every registered planner (the built-in variants, installed plug-ins, and
+a ``serve --planner`` spec); the next Plan uses the one chosen.
 
 With ``serve --alfred FILE`` it also holds the ALFRED picker (:mod:`workbench.ui.alfred_picker`),
 and after an episode with a goal it lists the goal's conditions, each met or not.
@@ -14,7 +18,7 @@ from collections.abc import Callable
 from typing import Any
 
 from workbench.core.errors import WorkbenchError
-from workbench.session.live import BUSY, LiveSession, Status
+from workbench.session.live import BUSY, LiveSession, Status, describe_planner, planner_ids
 from workbench.session.runner import ModelConfig
 from workbench.ui.alfred_picker import AlfredPicker
 from workbench.ui.text import escape
@@ -51,6 +55,11 @@ class RunPanel:
         )
         self.model = gui.add_text("Model", cfg.model or "", hint="the model name at that endpoint")
         self.key_note = gui.add_markdown(self._key_note())
+        chosen = live.config.variant
+        self.planner = gui.add_dropdown(
+            "Planner", options=planner_ids(also=chosen), initial_value=chosen
+        )
+        self.planner_note = gui.add_markdown(self._planner_note())
         self.alfred: AlfredPicker | None = None
         """The ALFRED picker, when the session was given a records file."""
         if live.config.alfred:
@@ -90,6 +99,7 @@ class RunPanel:
         self._update_backend_fields()
 
         self.backend.on_update(lambda _: self._update_backend_fields())
+        self.planner.on_update(lambda _: self._show_planner_note())
         self.scene.on_update(self._on_scene)
         self.plan_button.on_click(self._on_plan)
         self.step_button.on_click(lambda e: self._command(e, self.live.step))
@@ -127,7 +137,10 @@ class RunPanel:
 
     def _on_plan(self, event: Any) -> None:
         text = self.instruction.value
-        self._command(event, lambda: self.live.plan(text, model=self.model_config()))
+        planner = self.planner.value
+        self._command(
+            event, lambda: self.live.plan(text, model=self.model_config(), planner=planner)
+        )
 
     def _on_scene(self, event: Any) -> None:
         wanted = self.scene.value
@@ -144,6 +157,13 @@ class RunPanel:
         if found:
             return f"<sub>API key: from ${found} (never stored)</sub>"
         return "<sub>API key: none set (export WORKBENCH_API_KEY or OPENAI_API_KEY before `workbench serve`; local servers need none)</sub>"
+
+    def _planner_note(self) -> str:
+        about = describe_planner(self.planner.value)
+        return f"<sub>{escape(about)}</sub>" if about else ""
+
+    def _show_planner_note(self) -> None:
+        self.planner_note.content = self._planner_note()
 
     def _update_backend_fields(self) -> None:
         remote = self.backend.value != "offline"
