@@ -49,12 +49,13 @@ def cmd_plans(args: argparse.Namespace) -> int:
     from workbench.evals.plans import PlanEvalConfig, evaluate_plans
     from workbench.session.alfred_records import load_records
 
+    planner = planner_from_args(args)
     records = load_records(args.dataset, args.limit)
     model = _model_dict(args)
     if model.get("provider") == "offline":
         model["knife_habit"] = args.knife_habit
     cfg = PlanEvalConfig(
-        variant=planner_from_args(args),
+        variant=planner,
         model=model,
         prompts_dir=args.prompts_dir,
         fewshot=fewshot_from_args(args),
@@ -78,9 +79,10 @@ def cmd_suite(args: argparse.Namespace) -> int:
     from workbench.evals.suite import SuiteEvalConfig, evaluate_suite
     from workbench.evals.suites import suite_tasks
 
+    planner = planner_from_args(args)
     cfg = SuiteEvalConfig(
         suite=args.suite,
-        variant=planner_from_args(args),
+        variant=planner,
         model=_model_dict(args),
         seed=args.seed,
         inject_rate=args.inject_rate,
@@ -108,10 +110,11 @@ def cmd_alfred(args: argparse.Namespace) -> int:
     from workbench.evals.suite import SuiteEvalConfig
     from workbench.session.alfred_records import load_records
 
+    planner = planner_from_args(args)
     records = sample(load_records(args.dataset, args.limit), args.sample)
     cfg = SuiteEvalConfig(
         suite=f"alfred:{Path(args.dataset).name}",
-        variant=planner_from_args(args),
+        variant=planner,
         model=_model_dict(args),
         seed=args.seed,
         inject_rate=args.inject_rate,
