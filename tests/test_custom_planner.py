@@ -234,3 +234,14 @@ def test_the_planner_menu_offers_every_registered_planner(
     finally:
         live.close()
         app.close()
+
+
+def test_the_readme_skeleton_runs(run_episode, tmp_path: Path) -> None:
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("## Bring your own planner") :]
+    start = section.index("from workbench.planner.api import")
+    source = tmp_path / "one_shot.py"
+    source.write_text(section[start : section.index("```", start)])
+    result, runner = run_episode(WASHED, variant=f"{source}:OneShot")
+    assert result["success"] is True, result["stop_reason"]
+    assert runner.loop is not None and runner.loop.state.llm_calls == 1
