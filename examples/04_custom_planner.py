@@ -5,8 +5,11 @@ subgoals that remain, given the instruction, the scene's vocabulary, the steps d
 the last one went and the objects seen; it executes only the first of them and asks again. There
 is no self-QA and no vision call: a failed step is simply reported in the next question, and a
 step the model keeps proposing after it has failed ``max_retries + 1`` times ends the episode.
-It brings its own prompt template (``NEXT_STEPS``, below), so its calls are recorded with that
-template's name and hash, and ``workbench replay`` answers them like any other.
+The offline reasoner answers this prompt as it answers the Task Planner's without self-QA (from
+the instruction and the vocabulary alone), so offline a failed step is retried, not repaired;
+a real model reads the failure and the objects seen in the question. It brings its own prompt
+template (``NEXT_STEPS``, below), so its calls are recorded with that template's name and hash,
+and ``workbench replay`` answers them like any other.
 
 Use it from the command line (any scene, any backend, every evaluation)::
 
