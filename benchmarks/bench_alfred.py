@@ -18,9 +18,9 @@ from pathlib import Path
 from _timing import timed
 
 from workbench.console import stdout_to_stderr
-from workbench.session.alfred_records import load_records
 from workbench.evals.alfred_loop import evaluate_alfred, record_task, sample
 from workbench.evals.suite import SuiteEvalConfig, run_task
+from workbench.session.alfred_records import load_records
 from workbench.sim import ROOMS, kind_of
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
