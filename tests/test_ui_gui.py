@@ -128,11 +128,21 @@ def test_step_executes_one_subgoal(app: WorkbenchApp) -> None:
     assert [s for _, s in app.reasoning.rows[1:]] == ["pending"] * (len(app.reasoning.rows) - 1)
 
 
-def test_step_before_plan_is_refused(app: WorkbenchApp) -> None:
+def test_step_before_plan_is_refused_and_run_plans_what_is_typed(app: WorkbenchApp) -> None:
     click(app.run_panel.step_button)
-    click(app.run_panel.run_button)
+    assert sum("Plan" in body for _, body, _ in app.notices) >= 1
+    assert status(app) == "idle"
+    typed = app.run_panel.instruction.value
+    app.run_panel.instruction.value = "   "
+    click(app.run_panel.run_button)  # nothing typed, nothing planned
     assert sum("Plan" in body for _, body, _ in app.notices) >= 2
     assert status(app) == "idle"
+    app.run_panel.instruction.value = typed
+    click(app.run_panel.run_button)  # an instruction typed and no plan yet: plan, then run
+    wait_for(lambda: status(app) in ("succeeded", "failed"), what="the run to end")
+    app.wait_idle()
+    assert status(app) == "succeeded", app.run_panel.detail.content
+    assert all(s == "done" for _, s in app.reasoning.rows)
 
 
 def test_invalid_prompt_is_refused_and_the_file_left_as_it_was(app: WorkbenchApp) -> None:
