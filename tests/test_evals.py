@@ -255,7 +255,7 @@ def test_committed_baselines_are_summaries() -> None:
     for path in sorted(BASELINES.glob("*.json")):
         data = load_report(path)
         assert "episodes" not in data, path
-        assert data["kind"] in ("plans", "suite")
+        assert data["kind"] in ("plans", "suite", "alfred")
 
 
 def test_compare_prints_a_difference_table(records, tmp_path) -> None:
