@@ -138,7 +138,9 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
     a, b = load_report(args.a), load_report(args.b)
     if a.get("kind") != b.get("kind"):
-        raise ConfigError("cannot compare a plans report with a suite report")
+        raise ConfigError(
+            f"cannot compare a {a.get('kind', 'plans')} report with a {b.get('kind', 'plans')} report"
+        )
     print(compare_table(a, b, (args.a, args.b)))
     return 0
 
