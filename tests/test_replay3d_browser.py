@@ -73,13 +73,25 @@ def _open(browser: Any, url: str) -> tuple[Any, list[str]]:
 
 
 def _seek(page: Any, t: float) -> np.ndarray:
-    """Pause at playback time ``t`` and return the 3D view's pixels once it has rendered."""
-    page.locator(TIME_INPUT).fill(f"{t:.1f}")
-    time.sleep(2.5)
+    """Pause at playback time ``t`` and return the 3D view's pixels once it has rendered: two
+    screenshots a moment apart that agree (a busy machine renders late)."""
     from PIL import Image
 
-    png = page.locator(CANVAS).screenshot()
-    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(np.int16)
+    def shot() -> np.ndarray:
+        png = page.locator(CANVAS).screenshot()
+        return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(np.int16)
+
+    page.locator(TIME_INPUT).fill(f"{t:.1f}")
+    time.sleep(1.5)
+    last = shot()
+    end = time.monotonic() + 20
+    while time.monotonic() < end:
+        time.sleep(0.7)
+        now = shot()
+        if _changed(last, now) < 200:
+            return now
+        last = now
+    return last
 
 
 def _changed(a: np.ndarray, b: np.ndarray) -> int:
