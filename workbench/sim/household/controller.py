@@ -433,9 +433,7 @@ class Controller(SceneQueries):
         held = st.held if st.held is not None and st.objects[st.held].type == typ else None
         inst = held
         if inst is None:
-            inst = self.nearest(
-                [o for o in self.active_objects(typ)], lambda o: self.object_point(o)
-            )
+            inst = self.nearest(self.active_objects(typ), self.object_point)
             if inst is None:
                 return self._fail(sg, R.NOT_VISIBLE, f"no {typ} is here to {sg.action.lower()}")
             _, fail = self._arrive_at_object(sg, inst, on_motion, hooks)
