@@ -14,7 +14,7 @@ from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
 
 if TYPE_CHECKING:
-    from workbench.evals.suite import Executor
+    from workbench.evals.suite import Executor, SuiteEvalConfig
 
 
 def _gate(report: dict[str, Any], args: argparse.Namespace) -> int:
@@ -75,21 +75,10 @@ def _executor(args: argparse.Namespace) -> Executor | None:
 
 
 def cmd_suite(args: argparse.Namespace) -> int:
-    from workbench.evals.fewshot import fewshot_from_args
-    from workbench.evals.suite import SuiteEvalConfig, evaluate_suite
+    from workbench.evals.suite import evaluate_suite
     from workbench.evals.suites import suite_tasks
 
-    planner = planner_from_args(args)
-    cfg = SuiteEvalConfig(
-        suite=args.suite,
-        variant=planner,
-        model=_model_dict(args),
-        seed=args.seed,
-        inject_rate=args.inject_rate,
-        prompts_dir=args.prompts_dir,
-        sessions_dir=args.sessions,
-        fewshot=fewshot_from_args(args),
-    )
+    cfg = _closed_loop_config(args, args.suite)
     tasks = suite_tasks(args.suite)
     if args.limit:
         tasks = tasks[: args.limit]
@@ -104,17 +93,14 @@ def cmd_suite(args: argparse.Namespace) -> int:
     return _gate(report, args)
 
 
-def cmd_alfred(args: argparse.Namespace) -> int:
-    from workbench.evals.alfred_loop import evaluate_alfred, sample
+def _closed_loop_config(args: argparse.Namespace, suite: str) -> SuiteEvalConfig:
+    """The config ``eval suite`` and ``eval alfred`` share (the planner checked first)."""
     from workbench.evals.fewshot import fewshot_from_args
     from workbench.evals.suite import SuiteEvalConfig
-    from workbench.session.alfred_records import load_records
 
-    planner = planner_from_args(args)
-    records = sample(load_records(args.dataset, args.limit), args.sample)
-    cfg = SuiteEvalConfig(
-        suite=f"alfred:{Path(args.dataset).name}",
-        variant=planner,
+    return SuiteEvalConfig(
+        suite=suite,
+        variant=planner_from_args(args),
         model=_model_dict(args),
         seed=args.seed,
         inject_rate=args.inject_rate,
@@ -122,6 +108,14 @@ def cmd_alfred(args: argparse.Namespace) -> int:
         sessions_dir=args.sessions,
         fewshot=fewshot_from_args(args),
     )
+
+
+def cmd_alfred(args: argparse.Namespace) -> int:
+    from workbench.evals.alfred_loop import evaluate_alfred, sample
+    from workbench.session.alfred_records import load_records
+
+    cfg = _closed_loop_config(args, f"alfred:{Path(args.dataset).name}")
+    records = sample(load_records(args.dataset, args.limit), args.sample)
     report = evaluate_alfred(
         records,
         cfg,
