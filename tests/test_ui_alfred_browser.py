@@ -46,7 +46,7 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WorkbenchApp]:
 @pytest.fixture(scope="module")
 def page(server: WorkbenchApp) -> Iterator[object]:
     with chromium_context() as ctx:
-        yield open_workbench(ctx, f"http://127.0.0.1:{server.port}")
+        yield open_workbench(ctx, server.url)
 
 
 def choose(page, label: str, option: str) -> None:

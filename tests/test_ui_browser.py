@@ -67,7 +67,7 @@ def browser_context(server: WorkbenchApp) -> Iterator[object]:
 
 @pytest.fixture(scope="module")
 def page(server: WorkbenchApp, browser_context) -> object:
-    pg = open_workbench(browser_context, f"http://127.0.0.1:{server.port}")
+    pg = open_workbench(browser_context, server.url)
     pg.evaluate(OBSERVER_JS)
     return pg
 
@@ -109,7 +109,7 @@ def test_inject_door_closed_shows_a_vsr_card_and_a_revised_plan(
     server: WorkbenchApp, browser_context, page
 ) -> None:
     other = browser_context.new_page()  # a second tab on the same live session
-    other.goto(f"http://127.0.0.1:{server.port}")
+    other.goto(server.url)
     set_speed(page, 2)
     page.get_by_label("Inject failure").click()
     page.get_by_role("option", name="door_closed", exact=True).click()

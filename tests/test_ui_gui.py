@@ -19,9 +19,11 @@ from workbench.session.export import load_export
 from workbench.session.live import LiveConfig, LiveSession, Status
 from workbench.ui.app import WorkbenchApp
 from workbench.ui.prompts_panel import default_template_names, default_template_text
+from workbench.ui.run_panel import endpoint_label
 from workbench.ui.text import escape
 
 INSTRUCTION = "Put a chilled apple slice on the dining table"
+DEAD_ENDPOINT = "http://127.0.0.1:9/v1"
 
 
 @pytest.fixture
@@ -29,7 +31,12 @@ def app(tmp_path: Path) -> Iterator[WorkbenchApp]:
     prompts = tmp_path / "prompts"
     shutil.copytree(default_prompts_dir(), prompts)
     live = LiveSession(
-        LiveConfig(sessions_root=tmp_path / "sessions", prompts_dir=str(prompts), speed=10.0)
+        LiveConfig(
+            sessions_root=tmp_path / "sessions",
+            prompts_dir=str(prompts),
+            speed=10.0,
+            endpoints=(("nothing", DEAD_ENDPOINT),),
+        )
     )
     server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
     wb = WorkbenchApp(live, server=server)
@@ -220,7 +227,9 @@ def test_past_session_opens_read_only_with_a_timeline(app: WorkbenchApp) -> None
 
 def test_openai_backend_without_a_url_is_refused(app: WorkbenchApp) -> None:
     app.run_panel.backend.value = "openai"
-    assert app.run_panel.base_url.visible
+    assert app.run_panel.endpoint.visible and not app.run_panel.base_url.visible
+    app.run_panel.endpoint.options = [*app.run_panel.endpoint.options, "(unknown)"]
+    app.run_panel.endpoint.value = "(unknown)"
     app.run_panel.instruction.value = INSTRUCTION
     click(app.run_panel.plan_button)
     assert any("base URL" in body for _, body, _ in app.notices)
@@ -230,7 +239,7 @@ def test_openai_backend_without_a_url_is_refused(app: WorkbenchApp) -> None:
 def test_unreachable_endpoint_is_a_notice_and_the_run_stops_cleanly(app: WorkbenchApp) -> None:
     rp = app.run_panel
     rp.backend.value = "openai"
-    rp.base_url.value = "http://127.0.0.1:9/v1"
+    rp.endpoint.value = endpoint_label("nothing", DEAD_ENDPOINT)
     rp.model.value = "nothing-here"
     rp.instruction.value = INSTRUCTION
     click(rp.plan_button)

@@ -10,8 +10,6 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-import viser
-
 from workbench.session.live import LiveConfig, LiveSession
 from workbench.ui.app import WorkbenchApp
 
@@ -53,7 +51,7 @@ def require_browser() -> None:
 def served(config: LiveConfig) -> Iterator[WorkbenchApp]:
     """The workbench on a live session of ``config``, on a free port; everything closed after."""
     live = LiveSession(config)
-    app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
+    app = WorkbenchApp(live, host="127.0.0.1", port=0)  # its own page only: open ``app.url``
     live.start()
     assert live.wait_ready(120)
     try:

@@ -47,11 +47,14 @@ from workbench.session.live_commands import (
     check_can_execute,
     check_can_pause,
     check_can_plan,
+    clamp_speed,
 )
 from workbench.session.live_driver import EpisodeDriver
 from workbench.session.live_fanout import Fanout, Subscriber
 from workbench.session.live_items import (
     BUSY,
+    MAX_SPEED,
+    MIN_SPEED,
     CommandRefused,
     EpisodeOpened,
     LiveConfig,
@@ -203,13 +206,13 @@ class LiveSession:
         """
         if model is not None:
             check_backend(model)
+            self._check_endpoint(model)
         if planner is not None:
-            from workbench.planner.registry import PLANNERS
-
-            try:
-                planner = PLANNERS.spec(planner)
-            except ConfigError as e:
-                raise CommandRefused(str(e)) from None
+            offered = self.config.offered_planners()
+            if planner not in offered:
+                raise CommandRefused(
+                    f"planner {str(planner)[:80]!r} is not offered (offered: {', '.join(offered)})"
+                )
         try:
             text = check_instruction(instruction if isinstance(instruction, str) else "")
         except ConfigError as e:
@@ -286,10 +289,11 @@ class LiveSession:
         self._controls.put("inject", kind)
 
     def set_speed(self, speed: float) -> None:
-        """Scale the pauses between steps, streamed chunks and motion frames (1 = normal)."""
-        if not speed > 0:
-            raise CommandRefused("speed must be positive")
-        self._controls.speed = float(speed)
+        """Scale the pauses between steps, streamed chunks and motion frames (1 = normal).
+
+        Taken within [:data:`MIN_SPEED`, :data:`MAX_SPEED`]; a number outside is clamped.
+        """
+        self._controls.speed = clamp_speed(speed)
         self._driver.host.apply_chunk_delay()
 
     def set_scene(self, scene: str) -> None:
@@ -324,11 +328,26 @@ class LiveSession:
         """Use another chat model from the next Plan on (the key comes from the environment)."""
         check_can_change(self.status, self._controls.plan_pending, "backend")
         check_backend(model)
+        self._check_endpoint(model)
         self._controls.put("backend", model)
+
+    def _check_endpoint(self, model: ModelConfig) -> None:
+        """A base URL the command line did not give is refused, unless the session allows any
+        (``serve --allow-browser-endpoints``); the key goes only to those it gave."""
+        if model.provider != "openai" or self.config.allow_browser_endpoints:
+            return
+        if not self.config.trusts(model.base_url):
+            offered = ", ".join(self.config.offered_endpoints()) or "none"
+            raise CommandRefused(
+                "that endpoint was not given on the command line "
+                f"(offered: {offered}; serve --endpoint NAME=URL adds one)"
+            )
 
 
 __all__ = [
     "BUSY",
+    "MAX_SPEED",
+    "MIN_SPEED",
     "CommandRefused",
     "EpisodeOpened",
     "LiveConfig",

@@ -10,6 +10,7 @@ pending Plan or Pause, the speed), so neither side reaches into the other's obje
 
 from __future__ import annotations
 
+import math
 import queue
 import threading
 from dataclasses import dataclass
@@ -21,6 +22,7 @@ from workbench.session.live_items import (
     BASE_STEP_DELAY_S,
     BUSY,
     MAX_SPEED,
+    MIN_SPEED,
     CommandRefused,
     Status,
 )
@@ -39,6 +41,11 @@ class Command:
     arg: Any = None
     generation: int = 0
     """The reset generation it was queued in; a later Reset drops it."""
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        """What makes two queued commands the same one."""
+        return (self.name, repr(self.arg), self.generation)
 
 
 class Controls:
@@ -59,13 +66,33 @@ class Controls:
         self.pause_requested = False
         """Pause was pressed; the runner thread clears it when it has paused."""
         self.closed = False
-        self.speed = speed
+        self.speed = clamp_speed(speed)
+        self._waiting: set[tuple[str, str, int]] = set()
+        self._waiting_lock = threading.Lock()
 
-    def put(self, name: str, arg: Any = None) -> None:
-        """Queue a command for the runner thread (refused once the session is shut down)."""
+    def put(self, name: str, arg: Any = None) -> bool:
+        """Queue a command for the runner thread (refused once the session is shut down).
+
+        A command equal to one still waiting in the queue (same name, argument and reset
+        generation: a button pressed twice before the runner got to it) is dropped.
+
+        Returns:
+            Whether it was queued.
+        """
         if self.closed:
             raise CommandRefused("the session is shut down")
-        self.queue.put(Command(name, arg, self.generation))
+        cmd = Command(name, arg, self.generation)
+        with self._waiting_lock:
+            if cmd.key in self._waiting:
+                return False
+            self._waiting.add(cmd.key)
+        self.queue.put(cmd)
+        return True
+
+    def taken(self, cmd: Command) -> None:
+        """The runner thread took ``cmd`` off the queue: an equal command may be queued again."""
+        with self._waiting_lock:
+            self._waiting.discard(cmd.key)
 
     def close(self) -> bool:
         """Refuse further commands and queue the last one; ``False`` when already closed."""
@@ -89,6 +116,21 @@ class Controls:
 
     def motion_interval(self) -> float:
         return 0.0 if self.speed >= MAX_SPEED else BASE_MOTION_INTERVAL_S / self.speed
+
+
+def clamp_speed(speed: Any) -> float:
+    """``speed`` within the slider's range, [:data:`MIN_SPEED`, :data:`MAX_SPEED`].
+
+    Raises:
+        CommandRefused: it is not a finite number.
+    """
+    try:
+        value = float(speed)
+    except (TypeError, ValueError):
+        raise CommandRefused(f"speed must be a number, not {speed!r}") from None
+    if not math.isfinite(value):
+        raise CommandRefused(f"speed must be a finite number, not {speed!r}")
+    return min(MAX_SPEED, max(MIN_SPEED, value))
 
 
 # -- checks made on the caller's thread ---------------------------------------------------------

@@ -76,35 +76,52 @@ class EpisodeDriver:
 
     # -- the loop --------------------------------------------------------------------------
     def run_forever(self, ready: threading.Event) -> None:
-        """The runner thread: build the first scene and model, then take commands until close."""
-        c = self._controls
+        """The runner thread: build the first scene and model, then take commands until close.
+
+        It never dies of an exception: one that escapes a command (or a step of Run) ends the
+        open episode with the reason, its log and exports written, and the loop goes on.
+        """
         try:
             self.host.load_scene(self.host.scene)
             self.host.build_model(self.host.model_config)
+        except Exception:  # noqa: BLE001 - said as a notice; the session serves on
+            logger.exception("building the first scene failed")
         finally:
             ready.set()
         while True:
-            timeout = c.step_delay() if self._mode == "run" else None
             try:
-                cmd = c.queue.get(timeout=timeout)
-            except queue.Empty:
-                cmd = None
-            if cmd is None:
-                if self._mode == "run" and not c.pause_requested:
-                    self._do_step(continuing=True)
-                continue
-            if cmd.name == "close":
-                self._shutdown()
-                return
-            if c.is_stale(cmd):
-                if cmd.name == "plan":
-                    c.plan_pending = False
-                continue
-            try:
-                getattr(self, f"_on_{cmd.name}")(cmd)
+                if self._take_one():
+                    return
             except Exception as e:  # noqa: BLE001 - the runner thread must survive anything
-                logger.exception("command %s failed", cmd.name)
-                self._fail_episode(f"internal error: {e.__class__.__name__}: {e}")
+                logger.exception("the runner failed")
+                try:
+                    self._fail_episode(f"internal error: {e.__class__.__name__}: {e}")
+                except Exception:  # noqa: BLE001
+                    logger.exception("ending the episode after an internal error failed")
+                    self._mode = "idle"
+
+    def _take_one(self) -> bool:
+        """Take and carry out one command (or one step of Run); ``True`` once closed."""
+        c = self._controls
+        timeout = c.step_delay() if self._mode == "run" else None
+        try:
+            cmd = c.queue.get(timeout=timeout)
+        except queue.Empty:
+            cmd = None
+        if cmd is None:
+            if self._mode == "run" and not c.pause_requested:
+                self._do_step(continuing=True)
+            return False
+        c.taken(cmd)
+        if cmd.name == "close":
+            self._shutdown()
+            return True
+        if c.is_stale(cmd):
+            if cmd.name == "plan":
+                c.plan_pending = False
+            return False
+        getattr(self, f"_on_{cmd.name}")(cmd)
+        return False
 
     def _set_status(self, status: Status, detail: str = "") -> None:
         self._fanout.set_status(status, detail)
@@ -131,7 +148,7 @@ class EpisodeDriver:
             if interval > 0:
                 wait = self._last_motion + interval - time.perf_counter()
                 if 0 < wait <= interval:
-                    time.sleep(wait)
+                    self._controls.cancel.wait(wait)  # Pause and Reset cut it short
             self._last_motion = time.perf_counter()
         elif kind == "subgoal_started":
             self._set_status(Status.RUNNING, f"step {event.index + 1}: {event.subgoal}")

@@ -18,6 +18,8 @@ from workbench.sim import FAILURES, SCENES, Viewable, kind_of
 
 MAX_SPEED = 10.0
 """At this speed (or above) there are no pauses between steps, chunks or motion frames."""
+MIN_SPEED = 0.25
+"""The slowest pace (four times the normal pauses); a slower one is taken as this."""
 
 BASE_STEP_DELAY_S = 0.6
 """Pause between subgoals during Run at speed 1."""
@@ -136,6 +138,33 @@ class LiveConfig:
     alfred: str | None = None
     """An ALFRED-format JSONL file whose records the browser offers to pick (room, instruction
     and goal); ``None`` offers none."""
+    endpoints: tuple[tuple[str, str], ...] = ()
+    """``(name, base URL)`` of the OpenAI-compatible endpoints the browser may switch to
+    (``serve --endpoint NAME=URL``), besides the one ``model`` names."""
+    allow_browser_endpoints: bool = False
+    """Whether the browser may name any base URL (``serve --allow-browser-endpoints``). The key
+    is sent only to the command line's endpoints all the same."""
+
+    def offered_endpoints(self) -> dict[str, str]:
+        """Name → base URL of every endpoint given on the command line (``default`` for the one
+        ``model`` names), in the order given."""
+        out: dict[str, str] = {}
+        if self.model.base_url:
+            out["default"] = self.model.base_url
+        for name, url in self.endpoints:
+            out[name] = url
+        return out
+
+    def trusts(self, base_url: str | None) -> bool:
+        """Whether ``base_url`` is one the command line gave (the only ones the key goes to)."""
+        if not base_url:
+            return False
+        wanted = base_url.strip().rstrip("/")
+        return any(u.strip().rstrip("/") == wanted for u in self.offered_endpoints().values())
+
+    def offered_planners(self) -> list[str]:
+        """The planners the browser may choose: the registered ones and ``variant``."""
+        return planner_ids(also=self.variant)
 
 
 def scene_geometry(world: Viewable) -> SceneGeometry:

@@ -154,7 +154,7 @@ class WorldHost:
         if cfg.provider == "offline":
             cfg = cfg.model_copy(update={"chunk_delay_s": self._controls.chunk_delay()})
         try:
-            model = build_model(cfg)
+            model = build_model(cfg, send_key=self.config.trusts(cfg.base_url))
         except WorkbenchError as e:
             self._notify(f"cannot use backend {cfg.provider}: {e}", "error")
             return False

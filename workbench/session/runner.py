@@ -466,8 +466,13 @@ class EpisodeRunner:
             return self.finish("stopped by the person")
 
 
-def build_model(cfg: ModelConfig) -> ChatModel:
-    """The chat model ``cfg`` describes (wrapped in a response cache when it names one)."""
+def build_model(cfg: ModelConfig, send_key: bool = True) -> ChatModel:
+    """The chat model ``cfg`` describes (wrapped in a response cache when it names one).
+
+    Args:
+        send_key: For ``openai``: send the key from the environment. ``False`` sends none (the
+            browser's own base URLs get no key).
+    """
     from workbench.llm.registry import make_model
 
     fields = {
@@ -481,4 +486,6 @@ def build_model(cfg: ModelConfig) -> ChatModel:
         options.pop("chunk_delay_s")
     if cfg.cache_dir:
         options["cache_dir"] = cfg.cache_dir
+    if cfg.provider == "openai" and not send_key:
+        options["api_key"] = ""
     return make_model(cfg.provider, **options)

@@ -4,6 +4,9 @@ The mental model:
 
 - the GUI lives in ``server.gui``, which every browser tab shares: all tabs see the same live
   session and any of them may command it; closing a tab changes nothing on the server;
+- only the workbench's own page, holding its token, may connect (:mod:`workbench.ui.access`), and
+  every value it sends is checked against the control it names before any callback sees it
+  (:mod:`workbench.ui.controls`);
 - widget callbacks (viser's thread pool) only call the live session's command methods, which
   enqueue and return at once; a refused command is a notification to whoever clicked;
 - the live session's events arrive on the runner thread and are handed to this app's render
@@ -26,7 +29,9 @@ from typing import Any
 import viser
 
 from workbench.session.live import LiveSession, Status, failure_kinds, scene_ids
+from workbench.ui.access import Access, guarded_server
 from workbench.ui.camera import CameraPanel, load_frame
+from workbench.ui.controls import ControlGuard
 from workbench.ui.prompts_panel import PromptsPanel
 from workbench.ui.reasoning import ReasoningPanel
 from workbench.ui.run_panel import RunPanel
@@ -47,7 +52,11 @@ class WorkbenchApp:
 
     Args:
         live: the session to drive (started by the caller, before or after this app).
-        server: the viser server to build on; a new one on ``host:port`` when omitted.
+        server: the viser server to build on; a new one on ``host:port`` when omitted, whose
+            handshakes ``access`` checks. (A server passed in is the caller's to protect; its
+            control values are checked all the same.)
+        access: who may connect to a new server: a fresh random token and the page's own
+            origin by default (:meth:`Access.for_bind`).
     """
 
     def __init__(
@@ -56,11 +65,20 @@ class WorkbenchApp:
         server: viser.ViserServer | None = None,
         host: str = "127.0.0.1",
         port: int = 8080,
+        access: Access | None = None,
     ) -> None:
         self.live = live
-        self.server = server or viser.ViserServer(
-            host=host, port=port, label="Socratic Workbench", verbose=False
-        )
+        self.access: Access | None = None
+        """The rule the server's handshakes follow (``None`` for a server passed in)."""
+        if server is None:
+            self.access = access or Access.for_bind(host)
+            server = guarded_server(
+                self.access, host=host, port=port, label="Socratic Workbench", verbose=False
+            )
+        self.server = server
+        self._host = host
+        self.controls = ControlGuard(self.server)
+        """Checks every control value a browser sends; ``controls.refused`` lists the dropped."""
         self.notices: collections.deque[tuple[str, str, str]] = collections.deque(maxlen=200)
         """Every notification shown, as ``(title, body, level)`` (newest last)."""
         self.counts: collections.Counter[str] = collections.Counter()
@@ -249,6 +267,12 @@ class WorkbenchApp:
     @property
     def port(self) -> int:
         return self.server.get_port()
+
+    @property
+    def url(self) -> str:
+        """The URL to open, with the token when there is one."""
+        access = self.access or Access(None)
+        return access.url(self._host, self.port)
 
     def wait_idle(self, timeout: float = 5.0) -> bool:
         """Wait until the render thread has caught up with everything published so far."""

@@ -2,26 +2,77 @@
 
 ``--alfred FILE.jsonl`` adds the Run panel's ALFRED picker; a file that cannot be read is one
 line on stderr, and the workbench serves without the picker.
+
+Only its own page commands it: the printed URL carries a random token (``--no-token`` serves
+without one, for trusted setups), and binding anything but loopback needs ``--allow-remote``.
+The browser may switch only among the endpoints given here (``--base-url`` and every
+``--endpoint NAME=URL``), unless ``--allow-browser-endpoints``; the key goes only to those.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import signal
 import threading
 from pathlib import Path
 from typing import Any
+from urllib.parse import urlsplit
 
 from workbench.console import EXIT_OK, say, stdout_to_stderr
+from workbench.core.errors import ConfigError
 from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
 from workbench.session.scene_args import add_scene_arg, scene_from_args
 
 
+def parse_endpoints(values: list[str] | None) -> tuple[tuple[str, str], ...]:
+    """``--endpoint NAME=URL`` values as ``(name, url)`` pairs.
+
+    Raises:
+        ConfigError: a value is not ``NAME=http(s)://...``, or a name is given twice.
+    """
+    out: dict[str, str] = {}
+    for value in values or ():
+        name, sep, url = value.partition("=")
+        name, url = name.strip(), url.strip()
+        if not sep or not re.fullmatch(r"[A-Za-z0-9_.-]{1,40}", name):
+            raise ConfigError(
+                f"--endpoint {value!r}: give NAME=URL (a name of letters, digits, _.-)"
+            )
+        parts = urlsplit(url)
+        if parts.scheme not in ("http", "https") or not parts.netloc:
+            raise ConfigError(f"--endpoint {name}: {url!r} is not an http(s) URL")
+        if name in out or name == "default":
+            raise ConfigError(f"--endpoint {name}: the name is taken")
+        out[name] = url
+    return tuple(out.items())
+
+
+def check_bind(host: str, allow_remote: bool) -> str | None:
+    """The warning for a bind beyond loopback (``None`` on loopback).
+
+    Raises:
+        ConfigError: it is not loopback and ``--allow-remote`` was not given.
+    """
+    from workbench.ui.access import is_loopback
+
+    if is_loopback(host):
+        return None
+    risk = (
+        f"--host {host} lets anyone who reaches the port drive the workbench and spend the API key"
+    )
+    if not allow_remote:
+        raise ConfigError(f"{risk}: add --allow-remote to serve there anyway")
+    return f"warning: {risk} (--allow-remote)"
+
+
 def cmd_serve(args: argparse.Namespace) -> int:
     from workbench.session.live import LiveConfig, LiveSession
+    from workbench.ui.access import Access
     from workbench.ui.app import WorkbenchApp
 
+    remote_note = check_bind(args.host, args.allow_remote)
     config = LiveConfig(
         scene=scene_from_args(args.scene),
         seed=args.seed,
@@ -31,13 +82,16 @@ def cmd_serve(args: argparse.Namespace) -> int:
         prompts_dir=args.prompts_dir,
         speed=args.speed,
         alfred=args.alfred,
+        endpoints=parse_endpoints(args.endpoint),
+        allow_browser_endpoints=args.allow_browser_endpoints,
     )
+    access = Access.for_bind(args.host, token=not args.no_token)
     stop = threading.Event()
     with stdout_to_stderr():
         live = LiveSession(config)
         if live.alfred_error is not None:
             say(f"error: --alfred: {live.alfred_error} (serving without the ALFRED picker)")
-        app = WorkbenchApp(live, host=args.host, port=args.port)
+        app = WorkbenchApp(live, host=args.host, port=args.port, access=access)
         live.start()
         live.wait_ready(120)
 
@@ -47,9 +101,14 @@ def cmd_serve(args: argparse.Namespace) -> int:
     # Ctrl-C and SIGTERM both end the wait below (SIGINT explicitly: a shell that starts the
     # server in the background leaves SIGINT ignored), from the moment the URL is printed.
     previous = {sig: signal.signal(sig, _stop) for sig in (signal.SIGINT, signal.SIGTERM)}
-    host = "127.0.0.1" if args.host in ("0.0.0.0", "::") else args.host
-    url = f"http://{host}:{app.port}"
+    url = app.url
     print(url, flush=True)
+    if remote_note:
+        say(remote_note)
+    if args.no_token:
+        say(
+            "warning: --no-token: any program on this machine (or page served from it) may drive it"
+        )
     say(
         f"Socratic Workbench at {url} (scene {live.scene}, backend {config.model.provider}); Ctrl-C stops it"
     )
@@ -74,8 +133,18 @@ def register(subparsers: Any) -> None:
     """Add ``workbench serve`` to the command line."""
     p = subparsers.add_parser("serve", help="open the browser workbench (a viser app)")
     add_scene_arg(p)
-    p.add_argument("--host", default="127.0.0.1")
+    p.add_argument("--host", default="127.0.0.1", help="where to listen (loopback by default)")
     p.add_argument("--port", type=int, default=8080, help="0 picks a free port")
+    p.add_argument(
+        "--allow-remote",
+        action="store_true",
+        help="allow a --host beyond loopback (anyone who reaches the port can spend the key)",
+    )
+    p.add_argument(
+        "--no-token",
+        action="store_true",
+        help="serve without the URL's token (trusted setups only)",
+    )
     p.add_argument("--seed", type=int, default=0)
     add_planner_args(p)
     p.add_argument("--speed", type=float, default=1.0, help="pace of the run (10 = no pauses)")
@@ -94,4 +163,15 @@ def register(subparsers: Any) -> None:
         help="ALFRED-format records to pick from in the Run panel (each builds its room)",
     )
     add_model_args(p)
+    p.add_argument(
+        "--endpoint",
+        action="append",
+        metavar="NAME=URL",
+        help="an OpenAI-compatible endpoint the browser may switch to (repeatable; gets the key)",
+    )
+    p.add_argument(
+        "--allow-browser-endpoints",
+        action="store_true",
+        help="let the browser name any base URL (such URLs never get the key)",
+    )
     p.set_defaults(func=cmd_serve)

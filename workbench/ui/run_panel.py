@@ -2,7 +2,10 @@
 injection, status.
 
 The Planner menu lists every registered planner (the built-in variants, installed plug-ins, and
-a ``serve --planner`` spec); the next Plan uses the one chosen.
+a ``serve --planner`` spec); the next Plan uses the one chosen. The ``openai`` backend's endpoint
+is chosen among those the command line gave (``Endpoint``: ``serve --base-url`` as ``default``
+and every ``--endpoint NAME=URL``); only ``serve --allow-browser-endpoints`` makes it a free
+``Base URL`` field, and such a URL never gets the key.
 
 With ``serve --alfred FILE`` it also holds the ALFRED picker (:mod:`workbench.ui.alfred_picker`),
 and after an episode with a goal it lists the goal's conditions, each met or not.
@@ -16,15 +19,24 @@ from __future__ import annotations
 import os
 from collections.abc import Callable
 from typing import Any
+from urllib.parse import urlsplit
 
 from workbench.core.errors import WorkbenchError
-from workbench.session.live import BUSY, LiveSession, Status, describe_planner, planner_ids
+from workbench.session.live import (
+    BUSY,
+    MAX_SPEED,
+    MIN_SPEED,
+    LiveSession,
+    Status,
+    describe_planner,
+)
 from workbench.session.runner import ModelConfig
 from workbench.ui.alfred_picker import AlfredPicker
 from workbench.ui.text import escape
 
 DEFAULT_INSTRUCTION = "Put a chilled apple slice on the dining table"
 BACKENDS = ("offline", "openai")
+NO_ENDPOINT = "(none given)"
 KEY_ENV_VARS = ("WORKBENCH_API_KEY", "OPENAI_API_KEY")
 
 Notify = Callable[[Any, str, str, str], None]
@@ -43,21 +55,38 @@ class RunPanel:
         self.scene = gui.add_dropdown(
             "Scene", options=scenes or [live.scene], initial_value=live.scene
         )
+        self.any_endpoint = live.config.allow_browser_endpoints
+        """``serve --allow-browser-endpoints``: a free Base URL field instead of the menu."""
+        self.endpoints = {
+            endpoint_label(name, url): url for name, url in live.config.offered_endpoints().items()
+        }
+        """The Endpoint menu's labels → the base URLs the command line gave."""
+        backends = [b for b in BACKENDS if b == "offline" or self.endpoints or self.any_endpoint]
         self.backend = gui.add_dropdown(
             "Backend",
-            options=list(BACKENDS),
-            initial_value=cfg.provider if cfg.provider in BACKENDS else "offline",
+            options=backends,
+            initial_value=cfg.provider if cfg.provider in backends else "offline",
+        )
+        self.endpoint = gui.add_dropdown(
+            "Endpoint",
+            options=list(self.endpoints) or [NO_ENDPOINT],
+            initial_value=next(
+                (k for k, u in self.endpoints.items() if u == cfg.base_url),
+                next(iter(self.endpoints), NO_ENDPOINT),
+            ),
+            hint="the endpoints `workbench serve` was given (--base-url, --endpoint NAME=URL)",
         )
         self.base_url = gui.add_text(
             "Base URL",
             cfg.base_url or "",
-            hint="an OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1",
+            hint="an OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1 "
+            "(the key goes only to the command line's endpoints)",
         )
         self.model = gui.add_text("Model", cfg.model or "", hint="the model name at that endpoint")
         self.key_note = gui.add_markdown(self._key_note())
         chosen = live.config.variant
         self.planner = gui.add_dropdown(
-            "Planner", options=planner_ids(also=chosen), initial_value=chosen
+            "Planner", options=live.config.offered_planners(), initial_value=chosen
         )
         self.planner_note = gui.add_markdown(self._planner_note())
         self.alfred: AlfredPicker | None = None
@@ -79,8 +108,8 @@ class RunPanel:
         """The goal conditions of the last finished episode that had a goal."""
         self.speed = gui.add_slider(
             "Speed",
-            min=0.25,
-            max=10.0,
+            min=MIN_SPEED,
+            max=MAX_SPEED,
             step=0.25,
             initial_value=live.speed,
             hint="× normal pace; 10 = no pauses",
@@ -130,9 +159,13 @@ class RunPanel:
         base = self.live.model_config
         if self.backend.value == "offline":
             return ModelConfig(provider="offline", chunk_delay_s=base.chunk_delay_s)
+        if self.any_endpoint:
+            url = self.base_url.value.strip() or None
+        else:
+            url = self.endpoints.get(self.endpoint.value)
         return ModelConfig(
             provider=self.backend.value,
-            base_url=self.base_url.value.strip() or None,
+            base_url=url,
             model=self.model.value.strip() or None,
         )
 
@@ -158,8 +191,13 @@ class RunPanel:
 
     def _key_note(self) -> str:
         found = next((v for v in KEY_ENV_VARS if os.environ.get(v)), None)
+        where = (
+            "sent only to the endpoints the command line gave"
+            if self.any_endpoint
+            else "sent only to these endpoints"
+        )
         if found:
-            return f"<sub>API key: from ${found} (never stored)</sub>"
+            return f"<sub>API key: from ${found} (never stored; {where})</sub>"
         return "<sub>API key: none set (export WORKBENCH_API_KEY or OPENAI_API_KEY before `workbench serve`; local servers need none)</sub>"
 
     def _planner_note(self) -> str:
@@ -171,7 +209,8 @@ class RunPanel:
 
     def _update_backend_fields(self) -> None:
         remote = self.backend.value != "offline"
-        self.base_url.visible = remote
+        self.endpoint.visible = remote and not self.any_endpoint
+        self.base_url.visible = remote and self.any_endpoint
         self.model.visible = remote
         self.key_note.visible = remote
 
@@ -212,3 +251,10 @@ def goal_lines(conditions: list[tuple[str, bool]]) -> str:
     met = sum(1 for _, ok in conditions if ok)
     rows = [f"- {'✓' if ok else '✗'} {escape(desc)}" for desc, ok in conditions]
     return "\n".join([f"**Goal conditions:** {met}/{len(conditions)} met", "", *rows])
+
+
+def endpoint_label(name: str, url: str) -> str:
+    """``name · host:port/path`` for the Endpoint menu (never a URL's user or password)."""
+    parts = urlsplit(url)
+    where = (parts.hostname or "") + (f":{parts.port}" if parts.port else "") + parts.path
+    return f"{name} · {where or url.split('@')[-1]}"
