@@ -53,6 +53,10 @@ class WireServer:
     default: Behaviour | None = None
     clients: list[Any] = field(default_factory=list)
     """Providers to close when the server stops."""
+    dropped: threading.Event = field(default_factory=threading.Event)
+    """Set when a client closed the connection while an endless behaviour was writing."""
+    sent: int = 0
+    """Bytes the endless behaviours have written so far."""
 
     @property
     def port(self) -> int:
@@ -105,7 +109,7 @@ class Handler(BaseHTTPRequestHandler):
             wire.active += 1
             wire.max_active = max(wire.max_active, wire.active)
         try:
-            if self.path != "/v1/chat/completions":
+            if self.path.partition("?")[0] != "/v1/chat/completions":
                 self._plain(404, b"Not Found")
                 return
             wire.next_behaviour()(self, body)
@@ -260,6 +264,62 @@ def completion_json(text: str, usage: dict | None = None) -> dict[str, Any]:
 
 def hang(h: Handler, _body: dict) -> None:
     h.wire.stop.wait(10)
+
+
+def _write_until_dropped(h: Handler, pieces: Iterator[bytes], delay: float = 0.0) -> None:
+    """Write ``pieces`` (chunked) until the client goes away or the server stops."""
+    try:
+        for piece in pieces:
+            if h.wire.stop.is_set():
+                return
+            h.chunk(piece)
+            with h.wire.lock:
+                h.wire.sent += len(piece)
+            if delay:
+                h.wire.stop.wait(delay)
+    except OSError:
+        h.close_connection = True
+        h.wire.dropped.set()
+
+
+def endless_stream(h: Handler, _body: dict) -> None:
+    """Server-sent events that never end: the same text event, as fast as the client reads."""
+    h.start_chunked()
+    piece = event("lorem ipsum dolor sit amet " * 40) * 16
+
+    def forever() -> Iterator[bytes]:
+        while True:
+            yield piece
+
+    _write_until_dropped(h, forever())
+
+
+def endless_json(h: Handler, _body: dict) -> None:
+    """A JSON answer whose ``content`` string never ends (no newline, no closing quote)."""
+    h.start_chunked("application/json")
+    head = b'{"choices":[{"index":0,"message":{"role":"assistant","content":"'
+
+    def forever() -> Iterator[bytes]:
+        yield head
+        while True:
+            yield b"x" * 65536
+
+    _write_until_dropped(h, forever())
+
+
+def trickle(every: float) -> Behaviour:
+    """One small text event every ``every`` seconds, forever: never silent for long, never done."""
+
+    def behave(h: Handler, _body: dict) -> None:
+        h.start_chunked()
+
+        def forever() -> Iterator[bytes]:
+            while True:
+                yield event("tick ")
+
+        _write_until_dropped(h, forever(), delay=every)
+
+    return behave
 
 
 # --------------------------------------------------------------------------- a real server

@@ -17,6 +17,7 @@ from typing import Any
 
 from workbench.core.errors import LLMConfigError, LLMError, PlanParseError
 from workbench.core.events import LLMResponse
+from workbench.core.redact import redact_urls
 from workbench.core.types import Subgoal, Vocabulary
 from workbench.evals.alfred import TASK_TYPES, alfred_vocabulary
 from workbench.evals.fewshot import (
@@ -204,7 +205,7 @@ def build_report(
             if list(diff) == ["names"]:
                 subs.update(substitutions(as_triples(r["predicted"]), as_triples(r["expert"])))
         differences[t] = dict(kinds.most_common())
-    return {
+    report = {
         "kind": "plans",
         "variant": cfg.variant,
         "model": cfg.model or {"provider": "offline"},
@@ -229,3 +230,4 @@ def build_report(
         "wall_s": round(wall_s, 2),
         "episodes": results,
     }
+    return redact_urls(report)

@@ -8,6 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from workbench.core.errors import ConfigError
+from workbench.core.redact import redact_urls
 from workbench.evals.alfred import PAPER_TABLE2
 
 HEADLINE = {
@@ -19,8 +20,8 @@ HEADLINE = {
 
 
 def summary(report: dict[str, Any]) -> dict[str, Any]:
-    """The report without its per-episode rows (what ``--json`` prints)."""
-    return {k: v for k, v in report.items() if k != "episodes"}
+    """The report without its per-episode rows (what ``--json`` prints), URLs redacted."""
+    return redact_urls({k: v for k, v in report.items() if k != "episodes"})
 
 
 def _pct(x: float | None) -> str:
@@ -215,6 +216,7 @@ def write_report(report: dict[str, Any], directory: Path) -> list[Path]:
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     paths = [directory / "report.json", directory / "report.md", directory / "by_task_type.png"]
+    report = redact_urls(report)
     paths[0].write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
     paths[1].write_text(markdown(report) + "\n", encoding="utf-8")
     chart(report, paths[2])

@@ -23,6 +23,7 @@ from typing import Any, Protocol
 
 from workbench.console import stdout_to_stderr
 from workbench.core.errors import ConfigError, LLMConfigError
+from workbench.core.redact import redact_urls
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
@@ -255,7 +256,7 @@ def build_suite_report(
 ) -> dict[str, Any]:
     types = list(dict.fromkeys(r["task_type"] for r in rows))
     head = block(rows)
-    return {
+    report = {
         "kind": "suite",
         "suite": cfg.suite,
         "variant": cfg.variant,
@@ -274,3 +275,4 @@ def build_suite_report(
         "config": asdict(cfg),
         "episodes": rows,
     }
+    return redact_urls(report)

@@ -1,6 +1,7 @@
 """A response cache on disk, so that a rerun with the same prompts is free and reproducible.
 
-An entry is keyed by what determines the answer: provider, model, the messages (images and
+An entry is keyed by what determines the answer: provider, the endpoint that serves it (two
+servers may serve different weights under one model name), model, the messages (images and
 their detections included), temperature and ``max_tokens``. Each entry is one small JSON file,
 written to a temporary file and moved into place with :func:`os.replace`, so concurrent
 writers (threads or processes) never leave a half-written entry; an entry that cannot be read
@@ -48,17 +49,25 @@ def cache_key(
     messages: list[Message],
     temperature: float | None,
     max_tokens: int | None,
+    endpoint: str | None = None,
 ) -> str:
-    """The sha256 (hex) of the canonical JSON of everything that determines an answer."""
+    """The sha256 (hex) of the canonical JSON of everything that determines an answer.
+
+    ``endpoint`` names the server for providers that have one (its base URL as shown, without
+    credentials); keys of providers without one are as they were before it was added, while an
+    entry stored before endpoints were keyed matches no key with one, and is a miss."""
+    identity: dict[str, Any] = {
+        "format": CACHE_FORMAT,
+        "provider": provider,
+        "model": model,
+        "messages": [m.model_dump(mode="json") for m in messages],
+        "temperature": temperature,
+        "max_tokens": max_tokens,
+    }
+    if endpoint is not None:
+        identity["endpoint"] = endpoint
     canonical = json.dumps(
-        {
-            "format": CACHE_FORMAT,
-            "provider": provider,
-            "model": model,
-            "messages": [m.model_dump(mode="json") for m in messages],
-            "temperature": temperature,
-            "max_tokens": max_tokens,
-        },
+        identity,
         sort_keys=True,
         separators=(",", ":"),
         ensure_ascii=False,
@@ -153,8 +162,9 @@ class CachedModel(ChatModel):
 
     The key uses the inner model's ``provider`` and ``model`` and the request's temperature and
     ``max_tokens``, unless the inner model says better through an optional
-    ``cache_identity(request) -> {"model", "temperature", "max_tokens"}`` (a provider that
-    overrides the request's parameters, or answers vision requests with another model).
+    ``cache_identity(request) -> {"model", "temperature", "max_tokens", "endpoint"}`` (a
+    provider that overrides the request's parameters, answers vision requests with another
+    model, or is one server among several that share model names).
 
     Args:
         inner: The model that answers misses.
@@ -171,10 +181,11 @@ class CachedModel(ChatModel):
         return f"CachedModel({self.inner!r}, {self.cache!r})"
 
     def key_for(self, request: ChatRequest) -> str:
-        identity = {
+        identity: dict[str, Any] = {
             "model": self.inner.model,
             "temperature": request.temperature,
             "max_tokens": request.max_tokens,
+            "endpoint": None,
         }
         hook = getattr(self.inner, "cache_identity", None)
         if callable(hook):
@@ -185,6 +196,7 @@ class CachedModel(ChatModel):
             request.messages,
             identity["temperature"],
             identity["max_tokens"],
+            identity["endpoint"],
         )
 
     def generate(

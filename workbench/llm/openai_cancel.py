@@ -2,14 +2,16 @@
 
 ``cancel`` is checked between chunks and before each attempt with :func:`check_cancel`. That
 alone would not stop a read from a server that has gone quiet, so :class:`CancelWatcher` shuts
-such a request's connection down when its ``cancel`` is set; the blocked read then fails and
-the caller raises :class:`~workbench.core.errors.CancelledError`.
+such a request's connection down when its ``cancel`` is set, or when the call's deadline (its
+``total_timeout``) passes; the blocked read then fails and the caller raises
+:class:`~workbench.core.errors.CancelledError`, or the deadline's error.
 """
 
 from __future__ import annotations
 
 import socket
 import threading
+import time
 from collections.abc import Callable, Mapping
 from contextlib import suppress
 from typing import Any
@@ -30,25 +32,39 @@ def check_cancel(cancel: threading.Event | None) -> None:
 
 
 class Watch:
-    """One request under watch: its cancel event and the connections it uses."""
+    """One request under watch: its cancel event, its deadline and the connections it uses."""
 
-    __slots__ = ("cancel", "streams", "stopped", "fired")
+    __slots__ = ("cancel", "deadline", "streams", "stopped", "fired", "expired")
 
-    def __init__(self, cancel: threading.Event) -> None:
+    def __init__(self, cancel: threading.Event | None, deadline: float | None) -> None:
         self.cancel = cancel
+        self.deadline = deadline
+        """A :func:`time.monotonic` time after which the connection is shut down."""
         self.streams: list[Any] = []
         self.stopped = False
         self.fired = False
+        self.expired = False
+        """The connection was shut down because the deadline passed."""
+
+    def due(self, now: float) -> bool:
+        if self.cancel is not None and self.cancel.is_set():
+            return True
+        if self.deadline is not None and now >= self.deadline:
+            self.expired = True
+            return True
+        return False
 
 
 class CancelWatcher:
-    """Shuts a request's connection down when its ``cancel`` is set, so a blocked read returns.
+    """Shuts a request's connection down when its ``cancel`` is set or its deadline passes, so
+    a blocked read returns.
 
     httpx reads from the socket in the caller's thread; a read on a silent server would only
     notice ``cancel`` when the next byte came. One long-lived thread per provider polls the
-    cancel events of the requests in flight (and sleeps when there are none) and shuts their
-    sockets down, which makes the blocked read fail; the caller then raises CancelledError.
-    A thread per request would cost milliseconds of GIL hand-over on every call.
+    cancel events and deadlines of the requests in flight (and sleeps when there are none) and
+    shuts their sockets down, which makes the blocked read fail; the caller then raises
+    CancelledError, or its deadline's error when :attr:`Watch.expired`. A thread per request
+    would cost milliseconds of GIL hand-over on every call.
     """
 
     def __init__(self) -> None:
@@ -57,8 +73,8 @@ class CancelWatcher:
         self._thread: threading.Thread | None = None
         self._closed = False
 
-    def start(self, cancel: threading.Event) -> Watch:
-        watch = Watch(cancel)
+    def start(self, cancel: threading.Event | None, deadline: float | None = None) -> Watch:
+        watch = Watch(cancel, deadline)
         with self._cond:
             idle = not self._watches
             self._watches.add(watch)
@@ -108,8 +124,9 @@ class CancelWatcher:
                     if not self._cond.wait(WATCH_IDLE_EXIT_S) and not self._watches:
                         break
                     continue
+                now = time.monotonic()
                 for watch in self._watches:
-                    if not watch.fired and watch.cancel.is_set():
+                    if not watch.fired and watch.due(now):
                         watch.fired = True
                         for stream in watch.streams:
                             _shutdown(stream)

@@ -75,6 +75,20 @@ class EndpointErrors:
     def malformed(self, what: str) -> LLMError:
         return LLMError(f"malformed response from {self.host}: {what}")
 
+    def too_large(self, max_bytes: int) -> LLMError:
+        """The error for an answer longer than ``max_bytes`` (its connection is dropped)."""
+        return LLMError(
+            f"response from {self.host} exceeds {max_bytes} bytes (max_response_bytes); "
+            "connection closed"
+        )
+
+    def too_slow(self, total_timeout: float) -> LLMError:
+        """The error for a call that did not finish within ``total_timeout`` seconds."""
+        return LLMError(
+            f"no complete answer from {self.host} within {total_timeout:g}s (total_timeout); "
+            "connection closed"
+        )
+
     def status_error(
         self, response: httpx.Response, model: str, stream: bool, stream_options: bool
     ) -> Exception:

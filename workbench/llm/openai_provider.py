@@ -13,7 +13,13 @@ when it carries a frame), server-sent events out. The mental model:
 - every error message is one line, names the host (never the full URL with credentials) and
   never contains the API key: server text is scrubbed of it and the exception chain is cut;
 - ``cancel`` is honoured between chunks, while waiting for a concurrency slot, during backoff,
-  and while blocked on a silent socket (a watcher shuts the connection down).
+  and while blocked on a silent socket (a watcher shuts the connection down);
+- a call is bounded whatever the server does: its answer to ``max_response_bytes`` bytes
+  (:data:`~workbench.llm.openai_stream.MAX_RESPONSE_BYTES` by default), its whole duration,
+  retries and streaming included, to ``total_timeout`` seconds (:data:`TOTAL_TIMEOUT_S`), and
+  the tokens asked for to :data:`DEFAULT_MAX_TOKENS` when neither the provider nor the request
+  says otherwise; going past a bound is a one-line :class:`~workbench.core.errors.LLMError`
+  and the connection is closed.
 
 It is called from worker threads; one instance may serve several threads at once, bounded by
 ``max_concurrency`` (a semaphore per instance, for evaluations that fan out).
@@ -40,6 +46,7 @@ from workbench.core.errors import CancelledError, LLMConfigError, LLMError
 from workbench.llm.openai_cancel import check_cancel
 from workbench.llm.openai_errors import StreamOptionsRejected
 from workbench.llm.openai_retry import Retryable, backoff_delay, exhausted, sleep
+from workbench.llm.openai_stream import MAX_RESPONSE_BYTES, CallBounds
 from workbench.llm.openai_transport import (
     API_KEY_ENV_VARS,
     ChatTransport,
@@ -57,9 +64,23 @@ from workbench.llm.protocol import (
     estimate_tokens,
 )
 
-__all__ = ["API_KEY_ENV_VARS", "IMAGE_TOKEN_ESTIMATE", "OpenAIProvider"]
+__all__ = [
+    "API_KEY_ENV_VARS",
+    "DEFAULT_MAX_TOKENS",
+    "IMAGE_TOKEN_ESTIMATE",
+    "MAX_RESPONSE_BYTES",
+    "TOTAL_TIMEOUT_S",
+    "OpenAIProvider",
+]
 
 logger = logging.getLogger(__name__)
+
+TOTAL_TIMEOUT_S = 300.0
+"""Seconds one :meth:`OpenAIProvider.generate` call may take in all (retries, streaming)."""
+
+DEFAULT_MAX_TOKENS = 1024
+"""``max_tokens`` sent when neither the provider nor the request sets one, so that a server
+never generates without an end."""
 
 
 class OpenAIProvider(ChatModel):
@@ -71,7 +92,8 @@ class OpenAIProvider(ChatModel):
         vision_model: The model for requests that carry a frame (``request.vision``); ``None``
             uses ``model`` for those too.
         temperature: Overrides every request's temperature when given.
-        max_tokens: Overrides every request's ``max_tokens`` when given.
+        max_tokens: Overrides every request's ``max_tokens`` when given; a request without one
+            asks for :data:`DEFAULT_MAX_TOKENS`.
         stream: Ask for server-sent events (text reaches ``on_chunk`` as it is generated);
             ``False`` asks for one JSON answer.
         api_key: The bearer key; ``None`` reads ``WORKBENCH_API_KEY``, then ``OPENAI_API_KEY``.
@@ -80,6 +102,10 @@ class OpenAIProvider(ChatModel):
         connect_timeout: Seconds to establish a connection.
         read_timeout: Seconds the server may stay silent (before the first byte or between
             chunks). A read timeout is not retried: the server is still busy with the request.
+        total_timeout: Seconds one call may take from start to end, retries, backoff and
+            streaming included; a call still running then fails and its connection is closed.
+        max_response_bytes: Bytes of one response body (streamed or not) read before the call
+            fails and its connection is closed.
         max_retries: Retries after the first attempt for transient failures.
         backoff_base: First backoff delay in seconds; doubled per retry, with jitter.
         backoff_max: Cap on any backoff delay, including a server's ``Retry-After``.
@@ -102,6 +128,8 @@ class OpenAIProvider(ChatModel):
         api_key: str | None = None,
         connect_timeout: float = 10.0,
         read_timeout: float = 120.0,
+        total_timeout: float = TOTAL_TIMEOUT_S,
+        max_response_bytes: int = MAX_RESPONSE_BYTES,
         max_retries: int = 4,
         backoff_base: float = 0.5,
         backoff_max: float = 20.0,
@@ -116,6 +144,11 @@ class OpenAIProvider(ChatModel):
         url = parse_base_url(base_url)
         _check_positive("connect_timeout", connect_timeout)
         _check_positive("read_timeout", read_timeout)
+        _check_positive("total_timeout", total_timeout)
+        if not isinstance(max_response_bytes, int) or max_response_bytes < 1:
+            raise LLMConfigError(
+                f"max_response_bytes must be a positive integer, not {max_response_bytes!r}"
+            )
         _check_non_negative("backoff_base", backoff_base)
         _check_non_negative("backoff_max", backoff_max)
         if not isinstance(max_retries, int) or max_retries < 0:
@@ -135,6 +168,8 @@ class OpenAIProvider(ChatModel):
         self.base_url = public_url(url)
         self.connect_timeout = float(connect_timeout)
         self.read_timeout = float(read_timeout)
+        self.total_timeout = float(total_timeout)
+        self.max_response_bytes = max_response_bytes
         self.max_retries = max_retries
         self.backoff_base = float(backoff_base)
         self.backoff_max = float(backoff_max)
@@ -176,8 +211,10 @@ class OpenAIProvider(ChatModel):
         self.close()
 
     def cache_identity(self, request: ChatRequest) -> dict[str, Any]:
-        """The model and parameters that will really answer ``request`` (for response caches)."""
+        """The endpoint, model and parameters that will really answer ``request`` (for
+        response caches)."""
         return {
+            "endpoint": self.base_url,
             "model": self._model_for(request),
             "temperature": self._temperature_for(request),
             "max_tokens": self._max_tokens_for(request),
@@ -190,8 +227,9 @@ class OpenAIProvider(ChatModel):
         cancel: threading.Event | None = None,
     ) -> Completion:
         start = time.perf_counter()
+        bounds = CallBounds.starting_now(self.max_response_bytes, self.total_timeout)
         try:
-            return self._generate(request, on_chunk, cancel, start)
+            return self._generate(request, on_chunk, cancel, start, bounds)
         except (LLMError, CancelledError) as e:
             failure = e
         # Raised outside the handler, with the chain cut: nothing httpx said (URLs, reprs)
@@ -210,8 +248,10 @@ class OpenAIProvider(ChatModel):
     def _temperature_for(self, request: ChatRequest) -> float:
         return self.temperature if self.temperature is not None else request.temperature
 
-    def _max_tokens_for(self, request: ChatRequest) -> int | None:
-        return self.max_tokens if self.max_tokens is not None else request.max_tokens
+    def _max_tokens_for(self, request: ChatRequest) -> int:
+        if self.max_tokens is not None:
+            return self.max_tokens
+        return request.max_tokens if request.max_tokens is not None else DEFAULT_MAX_TOKENS
 
     def _payload(self, request: ChatRequest, model: str, stream_options: bool) -> dict[str, Any]:
         return payload(
@@ -229,6 +269,7 @@ class OpenAIProvider(ChatModel):
         on_chunk: ChunkCallback | None,
         cancel: threading.Event | None,
         start: float,
+        bounds: CallBounds,
     ) -> Completion:
         check_cancel(cancel)
         model = self._model_for(request)
@@ -239,7 +280,7 @@ class OpenAIProvider(ChatModel):
         while True:
             attempt += 1
             try:
-                with self._http.slot(cancel):
+                with self._http.slot(cancel, bounds):
                     text, usage = self._http.post(
                         body,
                         model=model,
@@ -248,6 +289,7 @@ class OpenAIProvider(ChatModel):
                         read_timeout=self.read_timeout,
                         on_chunk=on_chunk,
                         cancel=cancel,
+                        bounds=bounds,
                     )
                 break
             except StreamOptionsRejected:
@@ -260,6 +302,11 @@ class OpenAIProvider(ChatModel):
                 if attempt >= attempts:
                     raise exhausted(e, attempts) from None
                 delay = backoff_delay(attempt, e.retry_after, self.backoff_base, self.backoff_max)
+                if delay >= bounds.remaining():
+                    raise LLMError(
+                        f"{e.reason}; no time left to retry within the "
+                        f"{self.total_timeout:g}s total_timeout"
+                    ) from None
                 logger.info(
                     "%s; retrying in %.2fs (attempt %d of %d)",
                     self._scrub(e.reason),

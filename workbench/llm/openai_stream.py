@@ -5,12 +5,20 @@ Events are decoded as they arrive (lines split across reads, ``\\r\\n`` endings,
 multi-line ``data`` fields), and each piece of text is handed to ``on_chunk`` at once.
 :class:`Progress` records that text has been handed over, because from then on a failure is
 an interruption and no longer something to retry.
+
+Nothing a server sends is buffered without a bound: a body past :attr:`CallBounds.max_bytes`
+(counted as it arrives, streamed or not) or still arriving at :attr:`CallBounds.deadline` ends
+the read with a one-line error, and leaving the response unread closes its connection. Bodies
+are asked for uncompressed, and a compressed one is refused, so that the bytes counted are the
+bytes held.
 """
 
 from __future__ import annotations
 
 import json
 import threading
+import time
+from dataclasses import dataclass
 from typing import Any
 
 import httpx
@@ -20,6 +28,29 @@ from workbench.llm.openai_cancel import check_cancel
 from workbench.llm.openai_errors import EndpointErrors
 from workbench.llm.openai_wire import content_text, usage
 from workbench.llm.protocol import ChunkCallback, Usage
+
+MAX_RESPONSE_BYTES = 4 * 1024 * 1024
+"""Bytes of one answer's body (events or JSON) read before the call fails."""
+
+
+@dataclass(frozen=True)
+class CallBounds:
+    """What one call may cost: bytes of answer, and time from its start to its end."""
+
+    max_bytes: int
+    """Bytes of a response body read before it is refused."""
+    total_timeout: float
+    """Seconds the whole call may take, retries and streaming included (named in errors)."""
+    deadline: float
+    """The :func:`time.monotonic` time at which the call has taken ``total_timeout``."""
+
+    @classmethod
+    def starting_now(cls, max_bytes: int, total_timeout: float) -> CallBounds:
+        return cls(max_bytes, total_timeout, time.monotonic() + total_timeout)
+
+    def remaining(self) -> float:
+        """Seconds left before the deadline (negative once it has passed)."""
+        return self.deadline - time.monotonic()
 
 
 class Progress:
@@ -40,8 +71,10 @@ class ResponseReader:
         on_chunk: ChunkCallback | None,
         cancel: threading.Event | None,
         progress: Progress,
+        bounds: CallBounds,
     ) -> None:
         self._errors = errors
+        self._bounds = bounds
         self._on_chunk = on_chunk
         self._cancel = cancel
         self._progress = progress
@@ -55,9 +88,19 @@ class ResponseReader:
 
     def read(self, response: httpx.Response) -> tuple[str, Usage | None]:
         ctype = response.headers.get("content-type", "").lower()
+        encoding = response.headers.get("content-encoding", "identity").strip().lower()
+        if encoding not in ("", "identity"):
+            raise self._errors.malformed(f"compressed body ({encoding}) although none was asked")
         mode = "sse" if "event-stream" in ctype else "json" if "json" in ctype else ""
         body = bytearray()
-        for raw in response.iter_bytes():
+        bounds = self._bounds
+        received = 0
+        for raw in response.iter_raw():
+            received += len(raw)
+            if received > bounds.max_bytes:
+                raise self._errors.too_large(bounds.max_bytes)
+            if bounds.remaining() <= 0:
+                raise self._errors.too_slow(bounds.total_timeout)
             if not self._done:
                 check_cancel(self._cancel)
             if not mode:

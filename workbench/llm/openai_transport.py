@@ -4,9 +4,10 @@
 headers, credentials in the URL become basic auth (so no logged URL carries them), and the
 errors it raises are worded by an :class:`~workbench.llm.openai_errors.EndpointErrors` that
 knows both secrets. It bounds the requests in flight (:meth:`ChatTransport.slot`) and makes a
-request that waits on a silent socket notice ``cancel`` through a
+request that waits on a silent socket notice ``cancel`` and its call's deadline through a
 :class:`~workbench.llm.openai_cancel.CancelWatcher`. One call of :meth:`ChatTransport.post`
-is one attempt; retrying is the caller's choice.
+is one attempt, read within its :class:`~workbench.llm.openai_stream.CallBounds`; retrying is
+the caller's choice.
 """
 
 from __future__ import annotations
@@ -22,9 +23,10 @@ from typing import Any
 import httpx
 
 from workbench.core.errors import LLMConfigError
+from workbench.core.redact import redact_url, secret_query_key
 from workbench.llm.openai_cancel import CancelWatcher, check_cancel
 from workbench.llm.openai_errors import EndpointErrors, Secrets
-from workbench.llm.openai_stream import Progress, ResponseReader
+from workbench.llm.openai_stream import CallBounds, Progress, ResponseReader
 from workbench.llm.protocol import ChunkCallback, Usage
 
 API_KEY_ENV_VARS: tuple[str, ...] = ("WORKBENCH_API_KEY", "OPENAI_API_KEY")
@@ -58,11 +60,12 @@ class ChatTransport:
         )
         key = api_key if api_key is not None else key_from_env()
         key = key.strip() if key else ""
+        query_secrets = [v for k, v in url.params.multi_items() if secret_query_key(k)]
         self.errors = EndpointErrors(
             self.host,
             self.endpoint.path,
             has_key=bool(key),
-            secrets=Secrets(s for s in (key, url.password or "") if len(s) >= 4),
+            secrets=Secrets(s for s in (key, url.password or "", *query_secrets) if len(s) >= 4),
         )
         headers = {"Authorization": f"Bearer {key}"} if key else {}
         # Credentials in the URL become basic auth, so that no logged URL carries them.
@@ -92,10 +95,13 @@ class ChatTransport:
         self._client.close()
 
     @contextmanager
-    def slot(self, cancel: threading.Event | None) -> Iterator[None]:
-        """Hold one of the ``max_concurrency`` places, waiting for one while not cancelled."""
+    def slot(self, cancel: threading.Event | None, bounds: CallBounds) -> Iterator[None]:
+        """Hold one of the ``max_concurrency`` places, waiting for one while not cancelled and
+        before the deadline."""
         while not self._semaphore.acquire(timeout=0.05):
             check_cancel(cancel)
+            if bounds.remaining() <= 0:
+                raise self.errors.too_slow(bounds.total_timeout)
         try:
             yield
         finally:
@@ -111,43 +117,48 @@ class ChatTransport:
         read_timeout: float,
         on_chunk: ChunkCallback | None,
         cancel: threading.Event | None,
+        bounds: CallBounds,
     ) -> tuple[str, Usage | None]:
         """One attempt: the answer's text and the usage it reported, if any.
 
         Raises:
             Retryable: a transient failure before any text reached ``on_chunk``.
             StreamOptionsRejected: the server refused ``stream_options``.
-            LLMError: any other failure (``LLMConfigError`` when no retry can help).
+            LLMError: any other failure (``LLMConfigError`` when no retry can help), a body
+                over ``bounds.max_bytes`` or an answer not complete by ``bounds.deadline``.
             CancelledError: ``cancel`` was set.
         """
         progress = Progress()
         watcher = self._watcher
         errors = self.errors
-        watch = watcher.start(cancel) if cancel is not None else None
+        if bounds.remaining() <= 0:
+            raise errors.too_slow(bounds.total_timeout)
+        watch = watcher.start(cancel, bounds.deadline)
         headers = {
             "Content-Type": "application/json",
             "Accept": "text/event-stream" if stream else "application/json",
+            "Accept-Encoding": "identity",
         }
-        extensions = {"trace": watcher.trace_for(watch)} if watch is not None else None
+        extensions = {"trace": watcher.trace_for(watch)}
         try:
             with self._client.stream(
                 "POST", self.endpoint, content=body, headers=headers, extensions=extensions
             ) as response:
                 try:
-                    if watch is not None:
-                        watcher.attach(watch, response.extensions.get("network_stream"))
+                    watcher.attach(watch, response.extensions.get("network_stream"))
                     if not 200 <= response.status_code < 300:
                         raise errors.status_error(response, model, stream, stream_options)
-                    reader = ResponseReader(errors, on_chunk, cancel, progress)
+                    reader = ResponseReader(errors, on_chunk, cancel, progress, bounds)
                     return reader.read(response)
                 finally:
-                    if watch is not None:
-                        watcher.stop(watch)
+                    watcher.stop(watch)
         except httpx.HTTPError as e:
+            if watch.expired or bounds.remaining() <= 0:
+                check_cancel(cancel)
+                raise errors.too_slow(bounds.total_timeout) from None
             raise errors.transport_error(e, read_timeout, progress.forwarded, cancel) from None
         finally:
-            if watch is not None:
-                watcher.stop(watch)
+            watcher.stop(watch)
 
 
 @functools.cache
@@ -181,8 +192,9 @@ def parse_base_url(base_url: Any) -> httpx.URL:
 
 
 def public_url(url: httpx.URL) -> str:
-    """The URL without credentials, without a trailing slash."""
-    return str(url.copy_with(username=None, password=None)).rstrip("/")
+    """The URL as it may be shown (:func:`~workbench.core.redact.redact_url`), without a
+    trailing slash."""
+    return redact_url(str(url.copy_with(username=None, password=None))).rstrip("/")
 
 
 def host_of(url: httpx.URL) -> str:

@@ -37,6 +37,7 @@ from workbench.core.events import (
     SubgoalFinished,
     SubgoalStarted,
 )
+from workbench.core.redact import redact_urls
 from workbench.core.types import Goal, GoalReport, Subgoal, Vocabulary
 from workbench.core.world import MotionFrame, World
 from workbench.llm.pricing import sum_costs
@@ -318,8 +319,9 @@ class EpisodeRunner:
         self.log.emit(
             SessionStarted(
                 session_id=self.log.session_id,
-                config=cfg.model_dump(mode="json", exclude_none=True)
-                | {"model": self.model.config()},
+                config=redact_urls(
+                    cfg.model_dump(mode="json", exclude_none=True) | {"model": self.model.config()}
+                ),
             )
         )
         self.log.emit(InstructionGiven(text=cfg.instruction, task_id=cfg.task_id))
