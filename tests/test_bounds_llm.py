@@ -291,3 +291,101 @@ def test_sessions_show_no_credentials(server: WireServer, kitchen: Any, tmp_path
     started = json.loads((tmp_path / "s" / "session.json").read_text())["config"]
     assert started["model"]["base_url"] == f"http://{server.host}/v1?api_key=***"
     assert server.seen[0].path.endswith(f"?api_key={SECRET}"), "the request keeps the key"
+
+
+# --------------------------------------------------------------------------- prompt templates
+
+TEMPLATE = "---\nname: {name}\npurpose: tp\nplaceholders: [a]\n---\n{body}{{a}}\n"
+
+
+def test_an_oversized_template_is_refused_before_parsing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from workbench import prompts
+    from workbench.core.errors import PromptError
+
+    def no_parsing(*_: Any) -> None:
+        raise AssertionError("parsed")
+
+    monkeypatch.setattr(prompts.yaml, "safe_load", no_parsing)
+    huge = TEMPLATE.format(name="big", body="x" * prompts.MAX_TEMPLATE_BYTES)
+    with pytest.raises(PromptError) as info:
+        prompts.parse_template(huge, origin="edited big")
+    assert str(info.value) == "edited big: over 65536 bytes, too large for a template"
+    (tmp_path / "big.md").write_text(huge)
+    lib = prompts.PromptLibrary(tmp_path)
+    with pytest.raises(PromptError, match="too large for a template"):
+        lib.get("big")
+    with pytest.raises(PromptError, match="too large for a template"):
+        lib.save("big", huge)
+    assert (tmp_path / "big.md").read_text() == huge, "a refused save leaves the file"
+    assert lib.read_raw("big") == ""
+
+
+def test_the_parse_cache_is_bounded_in_entries_and_bytes() -> None:
+    from workbench import prompts
+
+    cache = prompts._PARSED
+    for i in range(3 * prompts.PARSE_CACHE_ENTRIES):
+        prompts.parse_template(TEMPLATE.format(name="t", body=f"{i} " + "y" * 40_000))
+    assert len(cache.entries) <= prompts.PARSE_CACHE_ENTRIES
+    assert cache.held <= prompts.PARSE_CACHE_BYTES
+    assert sum(len(text) for text, _, _ in cache.entries) <= prompts.PARSE_CACHE_BYTES
+    small = TEMPLATE.format(name="s", body="")
+    assert prompts.parse_template(small) is prompts.parse_template(small), "still a cache"
+
+
+def test_stray_files_in_the_prompts_dir_are_skipped_with_a_note(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    from workbench.prompts import PromptLibrary
+
+    shipped = PromptLibrary()
+    shipped.copy_to(tmp_path)
+    (tmp_path / "README.md").write_text("# My prompts\n\nNotes about {these} templates.\n")
+    (tmp_path / "notes.md").write_text("Ideas: {x.__class__}\n")
+    lib = PromptLibrary(tmp_path)
+    with caplog.at_level("INFO", logger="workbench.prompts"):
+        scan = lib.scan()
+        lib.scan()
+    assert list(scan.names) == shipped.names()
+    assert [note.split(":")[0] for note in scan.skipped] == ["README.md", "notes.md"]
+    noted = [r.getMessage() for r in caplog.records if "skipped" in r.getMessage()]
+    assert len(noted) == 2, "one note per file"
+    assert lib.names() == shipped.names()
+    lib.validate_all()
+    assert len(lib.copy_to(tmp_path / "copy")) == len(shipped.names())
+
+
+def test_a_broken_required_template_is_still_listed(tmp_path: Path) -> None:
+    from workbench.prompts import PromptLibrary
+
+    (tmp_path / "tp.md").write_text("lost its front matter {instruction}\n")
+    assert PromptLibrary(tmp_path).scan().names == ("tp",)
+
+
+def test_the_prompts_panel_and_listing_survive_a_readme(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import viser
+
+    from workbench.cli import main
+    from workbench.prompts import PromptLibrary
+    from workbench.ui.prompts_panel import PromptsPanel
+
+    PromptLibrary().copy_to(tmp_path)
+    (tmp_path / "README.md").write_text("# Our prompts\n")
+    server = viser.ViserServer(host="127.0.0.1", port=0, verbose=False)
+    try:
+        panel = PromptsPanel(server.gui, tmp_path, lambda *_: None)
+    finally:
+        server.stop()
+    assert "README" not in panel.editors and set(panel.editors) == set(PromptLibrary().names())
+    assert panel.skipped == (
+        "README.md: not a template name (lower-case letters, digits and _); skipped",
+    )
+    capsys.readouterr()
+    assert main(["prompts", "--prompts-dir", str(tmp_path), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["skipped"] == list(panel.skipped)
+    assert main(["prompts", "--prompts-dir", str(tmp_path)]) == 0
+    assert "(skipped) README.md" in capsys.readouterr().out

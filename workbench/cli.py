@@ -143,8 +143,9 @@ def cmd_prompts(args: argparse.Namespace) -> int:
     from workbench.prompts import PromptLibrary
 
     lib = PromptLibrary(args.prompts_dir)
+    scan = lib.scan()
     rows = []
-    for name in lib.names():
+    for name in scan.names:
         try:
             t = lib.get(name)
             rows.append(
@@ -166,7 +167,8 @@ def cmd_prompts(args: argparse.Namespace) -> int:
         say(f"copied {len(copied)} templates to {args.copy_to} (use them with --prompts-dir)")
         return EXIT_OK
     if args.json:
-        print(json.dumps({"directory": str(lib.directory), "templates": rows}, indent=2))
+        listing = {"directory": str(lib.directory), "templates": rows, "skipped": scan.skipped}
+        print(json.dumps(listing, indent=2))
         return EXIT_OK
     print(f"Prompt templates in {lib.directory}:")
     for r in rows:
@@ -176,6 +178,8 @@ def cmd_prompts(args: argparse.Namespace) -> int:
             print(
                 f"  {r['name']:10s} {r['hash']}  {{{', '.join(r['placeholders'])}}}  {r['description']}"
             )
+    for note in scan.skipped:
+        print(f"  (skipped) {note}")
     return EXIT_OK if all("error" not in r for r in rows) else EXIT_BAD_INPUT
 
 

@@ -1,7 +1,8 @@
 """The Prompts panel: one editor per template with Save, Revert and Reset to default.
 
 Save goes through :meth:`workbench.prompts.PromptLibrary.save`, which validates the text and
-leaves the file untouched when it is refused. The next Plan reads the saved file, and its
+leaves the file untouched when it is refused. Other files in the prompts directory (a
+``README.md``, notes) get no editor; a note under the directory's name lists them. The next Plan reads the saved file, and its
 ``llm_request`` events record the new template hash. The pristine defaults are the templates
 packaged with the workbench (``workbench/ui/default_prompts/``), so Reset works after any edit.
 """
@@ -69,10 +70,7 @@ class _Editor:
         return f"{escape(description)}  \n<sub>hash `{digest}` · placeholders {escape(ph)}</sub>"
 
     def _read_raw(self) -> str:
-        try:
-            return self.lib.path(self.name).read_text(encoding="utf-8")
-        except OSError:
-            return ""
+        return self.lib.read_raw(self.name)
 
     def _write(self, client: Any, text: str, what: str) -> bool:
         try:
@@ -117,8 +115,14 @@ class PromptsPanel:
         self.saved: list[tuple[str, str]] = []
         """``(template, hash)`` of every save, newest last."""
         gui.add_markdown(f"<sub>Templates in {code(str(self.lib.directory))}</sub>")
+        scan = self.lib.scan()
+        self.skipped: tuple[str, ...] = scan.skipped
+        """One line per file of the directory that is not a template (shown, not edited)."""
+        if scan.skipped:
+            notes = "  \n".join(escape(note) for note in scan.skipped)
+            gui.add_markdown(f"<sub>ℹ️ Not templates, skipped:  \n{notes}</sub>")
         self.editors: dict[str, _Editor] = {}
-        names = self.lib.names() or default_template_names()
+        names = list(scan.names) or default_template_names()
         tabs = gui.add_tab_group()
         for name in names:
             with tabs.add_tab(name):
