@@ -9,7 +9,9 @@ The offline reasoner answers this prompt as it answers the Task Planner's withou
 the instruction and the vocabulary alone), so offline a failed step is retried, not repaired;
 a real model reads the failure and the objects seen in the question. It brings its own prompt
 template (``NEXT_STEPS``, below), so its calls are recorded with that template's name and hash,
-and ``workbench replay`` answers them like any other.
+and ``workbench replay SESSION --planner examples/04_custom_planner.py:StepwisePlanner``
+answers them like any other (a replay loads planner code only when it is named on its command
+line, never because a session names it).
 
 Use it from the command line (any scene, any backend, every evaluation)::
 

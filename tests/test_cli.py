@@ -28,6 +28,7 @@ def wb(*args: str, timeout: float = 120, cwd: Path | None = None) -> subprocess.
 
 
 def test_run_json_succeeds(tmp_path) -> None:
+    (tmp_path / "s").mkdir()  # an empty folder takes a session
     p = wb(
         "run",
         "--scene",
@@ -49,6 +50,20 @@ def test_run_json_succeeds(tmp_path) -> None:
     )
     assert (tmp_path / "s" / "events.jsonl").is_file()
     assert "Traceback" not in p.stderr
+
+    # A folder holding a session gets no second episode appended to it.
+    events = (tmp_path / "s" / "events.jsonl").read_bytes()
+    p = wb("run", "--instruction", CHILLED, "--out", str(tmp_path / "s"))
+    assert p.returncode == 2, (p.returncode, p.stderr)
+    assert p.stderr.strip().splitlines() == [
+        f"error: {tmp_path / 's'} is not empty (it holds a session); "
+        "give a new or empty folder for the session"
+    ]
+    assert (tmp_path / "s" / "events.jsonl").read_bytes() == events
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("mine")
+    p = wb("run", "--instruction", CHILLED, "--out", str(tmp_path / "other"))
+    assert p.returncode == 2 and "is not empty (it holds notes.txt)" in p.stderr
 
 
 @pytest.mark.parametrize(

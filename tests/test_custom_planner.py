@@ -95,7 +95,12 @@ def test_a_file_planner_runs_in_the_kitchen_and_replays(tmp_path: Path) -> None:
     assert templates == {"stepwise_next"}
     transcript = (out / "transcript.md").read_text()
     assert SPEC in transcript and "Put(Apple, Fridge)" in transcript
-    replay = wb("replay", str(out), "--json", cwd=tmp_path)
+    # The session names the file; a replay loads it only when the person passes it again.
+    refused = wb("replay", str(out), cwd=tmp_path)
+    assert refused.returncode == 2, refused.stderr[-2000:]
+    assert f"the recorded planner {SPEC!r} is a planner spec" in refused.stderr
+    assert "--planner SPEC" in refused.stderr
+    replay = wb("replay", str(out), "--json", "--planner", SPEC, cwd=tmp_path)
     assert replay.returncode == 0, replay.stderr[-2000:]
     assert json.loads(replay.stdout)["identical"] is True
 

@@ -25,6 +25,7 @@ from workbench.console import (
 from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
+from workbench.session.replay_cli import add_replay_planner_arg
 from workbench.session.scene_args import add_scene_arg, scene_from_args
 
 
@@ -33,8 +34,11 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     from workbench.evals.fewshot import ExampleRetriever, fewshot_from_args
     from workbench.evals.suites import find_task
+    from workbench.session.log import check_new_session_dir
     from workbench.session.runner import EpisodeConfig, EpisodeRunner
 
+    if args.out is not None:
+        check_new_session_dir(args.out)
     scene = scene_from_args(args.scene)
     if args.alfred and args.task:
         raise ConfigError("give --alfred FILE --record N or --task ID, not both")
@@ -188,6 +192,9 @@ def cmd_export(args: argparse.Namespace) -> int:
     if args.three_d is None:
         from workbench.session.export import write_exports
 
+        if args.planner is not None:
+            raise ConfigError("--planner is for --3d (the export rebuilds no episode without it)")
+
         if not source.is_dir():
             raise ConfigError(f"{source} is not a session directory")
         written = write_exports(source)
@@ -200,7 +207,9 @@ def cmd_export(args: argparse.Namespace) -> int:
     from workbench.ui.replay3d import export_replay3d
 
     with stdout_to_stderr():
-        replay = export_replay3d(source, args.three_d)
+        replay = export_replay3d(source, args.three_d, planner=args.planner)
+    for note in replay.notes:
+        say(f"note: {note}")
     if args.json:
         print(json.dumps(asdict(replay), indent=2))
     if not replay.identical:
@@ -245,7 +254,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--max-retries", type=int, default=2)
     run.add_argument(
         "--out",
-        help="session directory (default: a new folder under $WORKBENCH_SESSIONS_DIR or ./sessions/)",
+        help="session directory, new or empty (default: a new folder under "
+        "$WORKBENCH_SESSIONS_DIR or ./sessions/)",
     )
     run.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     run.add_argument("--quiet", action="store_true", help="no progress on stderr")
@@ -268,7 +278,8 @@ def build_parser() -> argparse.ArgumentParser:
         help="write a session's exports again, or its 3D replay (--3d DIR)",
         description="Without --3d: rewrite session.json and transcript.md from events.jsonl. "
         "With --3d DIR: rebuild the episode from its recording and write a 3D replay into DIR "
-        "(index.html plays it in any browser, with nothing else installed). "
+        "(index.html plays it in any browser, with nothing else installed); the recorded "
+        "planner is rebuilt only when it is a registered id, else give --planner. "
         "Exit 0 written, 2 bad input.",
     )
     ex.add_argument(
@@ -277,6 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument(
         "--3d", dest="three_d", metavar="DIR", help="write the 3D replay into this folder"
     )
+    add_replay_planner_arg(ex)
     ex.add_argument("--json", action="store_true", help="print what was written as JSON")
     ex.set_defaults(func=cmd_export)
 

@@ -1,7 +1,7 @@
 """The planner registry: every planner the workbench can run, by id or by where its code is.
 
 A planner is named in one of three ways, and every command takes any of them
-(``--planner``, ``--variant``, the recorded ``variant`` of a session, the browser's menu):
+(``--planner``, ``--variant``, the browser's menu):
 
 - a registered id: the built-in variants (``socratic``, ``static``, ``no-std``, ``cot``,
   ``llm-planner``), registered here in code, and every entry point of the group
@@ -15,6 +15,11 @@ a planner from one. Specs are strings, so a worker process (an evaluation's pool
 a replay) loads the same planner from the config it is given; a file spec is recorded with its
 absolute path (:meth:`PlannerRegistry.spec`). Nothing is imported before a planner is asked
 for: listing the ids reads the entry points' names only.
+
+A recorded session is data, and reading it runs no code: a replay or a 3D export rebuilds the
+recorded planner only when it is a registered id (:meth:`PlannerRegistry.is_registered`); a
+session that names a spec is replayed only with a planner the person passes on the command
+line.
 """
 
 from __future__ import annotations
@@ -102,6 +107,18 @@ class PlannerRegistry:
     def ids(self) -> list[str]:
         """Every registered id: the code's and the installed entry points' (none is loaded)."""
         return sorted({*self._registered, *self._entry_points()})
+
+    def is_registered(self, name: str) -> bool:
+        """Whether ``name`` is a registered id (the code's or an installed entry point's).
+
+        A spec (``package.module:Factory``, ``path/to/file.py:Factory``) never is, however
+        often it was loaded: what a recording names is checked with this before anything of
+        it is imported (nothing is loaded here either).
+        """
+        name = name.strip()
+        if not name or ":" in name:
+            return False
+        return name in self._registered or name in self._entry_points()
 
     def __contains__(self, name: object) -> bool:
         return isinstance(name, str) and (name in self._registered or name in self._loaded)

@@ -26,7 +26,7 @@ from workbench.core.events import (
     SubgoalFinished,
     SubgoalStarted,
 )
-from workbench.session.export import load_export
+from workbench.session.export import read_session
 from workbench.session.live_items import SceneGeometry, current_parts, scene_geometry
 from workbench.session.replay import replay_session
 
@@ -103,6 +103,8 @@ class EpisodeMotion:
     """Whether the rebuilt episode did what the recording did (steps, plan, outcome, calls)."""
     divergence: str | None = None
     """The first difference, when it did not."""
+    notes: list[str] = field(default_factory=list)
+    """How the recording was read, where a person should know (a torn ``session.json``)."""
 
     @property
     def frames(self) -> int:
@@ -145,14 +147,17 @@ class _Listener:
             self.timeline.append(Ended(event.success, event.stop_reason))
 
 
-def record_motion(source: str | Path) -> EpisodeMotion:
+def record_motion(source: str | Path, planner: str | None = None) -> EpisodeMotion:
     """Rebuild the episode recorded at ``source`` and collect its motion.
 
     Args:
         source: A session directory or its ``session.json``.
+        planner: The planner the person chose instead of the recorded one; without it the
+            recorded planner must be a registered id (nothing a session names is imported).
 
     Raises:
-        ConfigError: ``source`` is not a readable session, or its world cannot be rebuilt.
+        ConfigError: ``source`` is not a readable session, its world cannot be rebuilt, or its
+            planner is not a registered id and ``planner`` is not given.
     """
     from workbench.session.replay import episode_config_from_session
     from workbench.session.runner import build_world
@@ -160,21 +165,22 @@ def record_motion(source: str | Path) -> EpisodeMotion:
     path = Path(source).expanduser()
     if not path.exists():
         raise ConfigError(f"no session at {path}")
-    export = load_export(path)
+    export, _ = read_session(path)  # the replay below reads it again, and says how
     start = next((e for e in export.events if isinstance(e, SessionStarted)), None)
     if start is None or not start.config:
         raise ConfigError(f"{path}: no session_started event, so nothing to rebuild")
     config = start.config
     scene = str(config.get("scene", ""))
+    rebuilt = episode_config_from_session(config, path, planner=planner)
     try:
-        world = build_world(episode_config_from_session(config, path))
+        world = build_world(rebuilt)
     except WorkbenchError as e:
         raise ConfigError(f"{path}: the recorded scene cannot be rebuilt ({e})") from None
     try:
         world.reset(int(config.get("seed", 0)))
         geometry = scene_geometry(world)
         listener = _Listener(world)
-        report = replay_session(path, world=world, subscriber=listener)
+        report = replay_session(path, world=world, subscriber=listener, planner=planner)
     finally:
         world.close()
     first = report.first
@@ -186,6 +192,7 @@ def record_motion(source: str | Path) -> EpisodeMotion:
         timeline=listener.timeline,
         identical=report.identical,
         divergence=first.message if first is not None else None,
+        notes=report.notes,
     )
 
 

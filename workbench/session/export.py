@@ -1,8 +1,19 @@
-"""Exports of a session: ``session.json`` (a versioned schema) and ``transcript.md``."""
+"""Exports of a session: ``session.json`` (a versioned schema) and ``transcript.md``.
+
+``events.jsonl`` is the session's record (append-only, flushed per event); the exports are
+derived from it and written whole, through a temporary file and :func:`os.replace`, so a reader
+sees the old file or the new one, never half of one. A ``session.json`` that is torn or invalid
+anyway (a crash of an older version, a bad copy) is not fatal where its ``events.jsonl`` is
+there: :func:`read_session` reads the session from its events, with a one-line note.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import json
+import logging
+import os
+import secrets
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +41,11 @@ from workbench.core.events import (
 )
 from workbench.llm.pricing import sum_costs
 
+logger = logging.getLogger(__name__)
+
+EXPORT_FILE = "session.json"
+EVENTS_FILE = "events.jsonl"
+
 
 class SessionExport(BaseModel):
     """Everything a session recorded, in one file that loads back to the same bytes."""
@@ -47,7 +63,7 @@ class SessionExport(BaseModel):
 
 def read_events(session_dir: Path) -> list[Event]:
     """Load ``events.jsonl``; a torn last line (a crash mid-write) is skipped, not fatal."""
-    path = Path(session_dir) / "events.jsonl"
+    path = Path(session_dir) / EVENTS_FILE
     if not path.is_file():
         raise ConfigError(f"no events.jsonl in {session_dir}")
     events: list[Event] = []
@@ -102,18 +118,10 @@ def build_export(session_dir: Path) -> SessionExport:
     )
 
 
-def load_export(path: Path) -> SessionExport:
-    """Load a ``session.json`` (or a session directory, from its events)."""
-    path = Path(path)
-    if path.is_dir():
-        return (
-            load_export(path / "session.json")
-            if (path / "session.json").is_file()
-            else build_export(path)
-        )
+def _load_file(path: Path) -> SessionExport:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as e:
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
         raise ConfigError(f"cannot read session {path}: {e.__class__.__name__}") from None
     if not isinstance(data, dict) or data.get("schema_version") != SCHEMA_VERSION:
         raise ConfigError(f"{path}: not a session file of schema version {SCHEMA_VERSION}")
@@ -126,14 +134,85 @@ def load_export(path: Path) -> SessionExport:
         ) from None
 
 
+def _fallback(file: Path) -> tuple[Path, str] | None:
+    """``events.jsonl`` beside an unreadable ``session.json``, and the note that says so."""
+    events = file.parent / EVENTS_FILE
+    if file.name != EXPORT_FILE or not events.is_file():
+        return None
+    return events, f"{file} is torn or invalid, so the session is read from its {EVENTS_FILE}"
+
+
+def read_session(path: Path) -> tuple[SessionExport, str | None]:
+    """A session (its directory or its ``session.json``) and a note when it was read from its
+    events because its ``session.json`` is torn or invalid.
+
+    Raises:
+        ConfigError: neither file holds a readable session.
+    """
+    path = Path(path)
+    file = path / EXPORT_FILE if path.is_dir() else path
+    if path.is_dir() and not file.is_file():
+        return build_export(path), None
+    try:
+        return _load_file(file), None
+    except ConfigError:
+        fallback = _fallback(file)
+        if fallback is None:
+            raise
+        return build_export(file.parent), fallback[1]
+
+
+def load_export(path: Path) -> SessionExport:
+    """Load a ``session.json`` (or a session directory, from its events).
+
+    A torn or invalid ``session.json`` beside its ``events.jsonl`` is read from the events
+    (the note is logged; :func:`read_session` returns it).
+    """
+    export, note = read_session(path)
+    if note is not None:
+        logger.warning(note)
+    return export
+
+
+def recording_source(path: Path) -> tuple[Path, str | None]:
+    """The file a replay of the session at ``path`` answers from: ``path`` itself, or its
+    ``events.jsonl`` (with a note) when its ``session.json`` is torn or invalid."""
+    path = Path(path)
+    file = path / EXPORT_FILE if path.is_dir() else path
+    if file.name != EXPORT_FILE or not file.is_file():
+        return path, None
+    try:
+        _load_file(file)
+    except ConfigError:
+        fallback = _fallback(file)
+        if fallback is not None:
+            return fallback
+    return path, None
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` whole: into a temporary file beside it, then renamed over it."""
+    tmp = path.with_name(f".{path.name}.{secrets.token_hex(4)}.tmp")
+    try:
+        with open(tmp, "x", encoding="utf-8") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
 def write_exports(session_dir: Path) -> tuple[Path, Path]:
-    """Write ``session.json`` and ``transcript.md`` into the session directory."""
+    """Write ``session.json`` and ``transcript.md`` into the session directory (each whole)."""
     session_dir = Path(session_dir)
     export = build_export(session_dir)
-    sj = session_dir / "session.json"
-    sj.write_text(export.to_json(), encoding="utf-8")
+    sj = session_dir / EXPORT_FILE
+    write_atomic(sj, export.to_json())
     tm = session_dir / "transcript.md"
-    tm.write_text(render_transcript(export), encoding="utf-8")
+    write_atomic(tm, render_transcript(export))
     return sj, tm
 
 

@@ -12,6 +12,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from workbench.core.errors import ConfigError
 from workbench.core.events import LIVE_ONLY, Event
 from workbench.core.paths import working_dir
 from workbench.core.types import Observation
@@ -29,6 +30,26 @@ SESSIONS_DIR_ENV = "WORKBENCH_SESSIONS_DIR"
 def default_sessions_root() -> Path:
     """``$WORKBENCH_SESSIONS_DIR``, else ``sessions/`` in the current directory."""
     return working_dir(SESSIONS_DIR_ENV, "sessions")
+
+
+def check_new_session_dir(directory: str | Path) -> Path:
+    """``directory``, where a new session may be written: a folder that is missing or empty.
+
+    Raises:
+        ConfigError: ``directory`` is a file, or a folder that holds anything (a session there
+            would get a second episode appended to its events).
+    """
+    target = Path(directory).expanduser()
+    if target.exists() and not target.is_dir():
+        raise ConfigError(f"{target} is a file; give a new or empty folder for the session")
+    if target.is_dir():
+        held = sorted(p.name for p in target.iterdir())
+        if held:
+            what = "a session" if "events.jsonl" in held else ", ".join(held[:3])
+            raise ConfigError(
+                f"{target} is not empty (it holds {what}); give a new or empty folder for the session"
+            )
+    return target
 
 
 class SessionLog:

@@ -13,6 +13,12 @@ happened with what was recorded:
 The first divergence in the order it happened is what a person needs to see (a changed prompt
 makes the call diverge before any step does; a world that behaves differently makes a step
 diverge, and the next call after it); every difference found is listed after it.
+
+A session folder is data, and may come from anyone: replaying it runs no code it names. The
+recorded planner is rebuilt only when it is a registered id (a built-in variant or an installed
+entry point); a session that names a planner spec (``package.module:Factory``,
+``path/to/file.py:Factory``) or an unknown id is refused before anything is imported, unless
+the person passes the planner to use (``planner``, the commands' ``--planner``).
 """
 
 from __future__ import annotations
@@ -35,8 +41,12 @@ from workbench.core.events import (
 )
 from workbench.llm.replay import ReplayModel
 from workbench.planner.registry import PLANNERS
-from workbench.session.export import load_export
+from workbench.session.export import EVENTS_FILE, read_session
 from workbench.session.runner import EpisodeConfig, EpisodeRunner, ModelConfig, build_model
+
+
+class RecordedPlannerRefused(ConfigError):
+    """The recording names a planner that is not a registered id, and none was passed."""
 
 
 @dataclass(frozen=True)
@@ -83,6 +93,8 @@ class ReplayReport:
     """Every difference found, the first to happen first."""
     replay_dir: str | None = None
     """The replayed session's directory, when it was kept."""
+    notes: list[str] = field(default_factory=list)
+    """How the recording was read, where a person should know (a torn ``session.json``)."""
 
     @property
     def first(self) -> Divergence | None:
@@ -113,21 +125,68 @@ def trace(events: list[Any]) -> EpisodeTrace:
     return t
 
 
+def session_planner(config: dict[str, Any], source: Path, planner: str | None = None) -> str:
+    """The planner to rebuild the recorded episode with, checked; nothing the session names is
+    imported to check it.
+
+    Args:
+        config: The recording's ``session_started`` config.
+        source: The session (named in the error).
+        planner: The planner the person chose (an id or a spec), which replaces the recorded one.
+
+    Raises:
+        RecordedPlannerRefused: the recording names a planner spec or an unknown id and
+            ``planner`` is not given (one line, naming the recorded planner and
+            ``--planner SPEC``).
+        ConfigError: ``planner`` names no planner.
+    """
+    if planner is not None:
+        return PLANNERS.spec(planner)
+    variant = config.get("variant", "socratic")
+    if not isinstance(variant, str):
+        raise ConfigError(f"{source}: the recorded planner {variant!r} is not a planner id")
+    if PLANNERS.is_registered(variant):
+        return variant.strip()
+    what = (
+        "a planner spec, and a session cannot make a replay import code"
+        if ":" in variant
+        else "not a registered planner id"
+    )
+    raise RecordedPlannerRefused(
+        f"{source}: the recorded planner {variant!r} is {what}; "
+        "to replay it with a planner you trust, pass it explicitly: --planner SPEC"
+    )
+
+
 def episode_config_from_session(
-    config: dict[str, Any], source: Path, prompts_dir: str | None = None
+    config: dict[str, Any],
+    source: Path,
+    prompts_dir: str | None = None,
+    planner: str | None = None,
+    recording: Path | None = None,
 ) -> EpisodeConfig:
     """The recorded episode's config, answering its calls from ``source``.
 
+    Args:
+        config: The recording's ``session_started`` config.
+        source: The session.
+        prompts_dir: Render the prompts from this directory instead of the recorded one.
+        planner: The planner to use instead of the recorded one (see :func:`session_planner`).
+        recording: The file to answer the calls from, when not ``source`` itself.
+
     Raises:
-        ConfigError: the recording has no config, or one this version cannot rebuild.
+        ConfigError: the recording has no config, one this version cannot rebuild, or a
+            planner that is not a registered id (and ``planner`` is not given).
     """
     if not config:
         raise ConfigError(f"{source}: no session_started event, so nothing to rebuild")
     fields = {k: v for k, v in config.items() if k != "model"}
+    fields["variant"] = session_planner(config, source, planner)
     if prompts_dir is not None:
         fields["prompts_dir"] = prompts_dir
+    answers = str(recording if recording is not None else source)
     try:
-        return EpisodeConfig(**fields, model=ModelConfig(provider="replay", session=str(source)))
+        return EpisodeConfig(**fields, model=ModelConfig(provider="replay", session=answers))
     except ValidationError as e:
         err = e.errors()[0]
         where = ".".join(map(str, err["loc"])) or "config"
@@ -267,6 +326,7 @@ def replay_session(
     prompts_dir: str | None = None,
     world: Any = None,
     subscriber: Any = None,
+    planner: str | None = None,
 ) -> ReplayReport:
     """Rerun a recorded session from its recorded answers and compare.
 
@@ -277,9 +337,12 @@ def replay_session(
             whether an edit changes anything).
         world: A built world of the recorded scene to reuse (reset to the recorded seed).
         subscriber: Called with each event of the replayed episode (progress display).
+        planner: The planner to run (an id or a spec the person chose) instead of the recorded
+            one; without it, the recorded planner must be a registered id.
 
     Raises:
-        ConfigError: ``source`` is not a session, or its config cannot be rebuilt.
+        ConfigError: ``source`` is not a session, its config cannot be rebuilt, or it names a
+            planner that is not a registered id and ``planner`` is not given.
     """
     path = Path(source).expanduser()
     if not path.exists():
@@ -288,9 +351,13 @@ def replay_session(
         target = Path(out).expanduser()
         if (target / "events.jsonl").exists():
             raise ConfigError(f"{target} already holds a session; give a new directory to --out")
-    export = load_export(path)
+    export, note = read_session(path)
     start = next((e for e in export.events if isinstance(e, SessionStarted)), None)
-    config = episode_config_from_session(start.config if start else {}, path, prompts_dir)
+    # A torn session.json: the calls are answered from the events the session was read from.
+    recording = (path if path.is_dir() else path.parent) / EVENTS_FILE if note else None
+    config = episode_config_from_session(
+        start.config if start else {}, path, prompts_dir, planner=planner, recording=recording
+    )
     model = build_model(config.model)
     assert isinstance(model, ReplayModel)
     recorded = trace(export.events)
@@ -319,4 +386,5 @@ def replay_session(
         replayed=replayed,
         divergences=divergences,
         replay_dir=str(session_dir) if out is not None else None,
+        notes=[note] if note is not None else [],
     )

@@ -7,6 +7,7 @@ the exports. The browser drives the same runner step by step; ``run`` drives it 
 
 from __future__ import annotations
 
+import logging
 import random
 import re
 import threading
@@ -45,9 +46,11 @@ from workbench.planner.context import PlannerContext, encode_jpeg
 from workbench.planner.protocol import ExamplesProvider, Limits, Planner, StepView
 from workbench.planner.registry import PLANNERS
 from workbench.prompts import PromptLibrary
-from workbench.session.export import write_exports
+from workbench.session.export import recording_source, write_exports
 from workbench.session.goals import goal_for_instruction
 from workbench.session.log import SessionLog, default_sessions_root, new_session_id
+
+logger = logging.getLogger(__name__)
 
 MAX_INSTRUCTION_CHARS = 1000
 
@@ -467,7 +470,11 @@ class EpisodeRunner:
 
 
 def build_model(cfg: ModelConfig) -> ChatModel:
-    """The chat model ``cfg`` describes (wrapped in a response cache when it names one)."""
+    """The chat model ``cfg`` describes (wrapped in a response cache when it names one).
+
+    A ``replay`` of a session whose ``session.json`` is torn or invalid answers from its
+    ``events.jsonl`` (the note is logged).
+    """
     from workbench.llm.registry import make_model
 
     fields = {
@@ -479,6 +486,11 @@ def build_model(cfg: ModelConfig) -> ChatModel:
     options = {k: data[k] for k in fields if k in data}
     if options.get("chunk_delay_s") == 0.0:
         options.pop("chunk_delay_s")
+    if "session" in options:
+        source, note = recording_source(Path(options["session"]).expanduser())
+        if note is not None:
+            logger.warning(note)
+            options["session"] = str(source)
     if cfg.cache_dir:
         options["cache_dir"] = cfg.cache_dir
     return make_model(cfg.provider, **options)

@@ -65,6 +65,9 @@ class Replay3D:
     """Whether the rebuilt episode did exactly what the recording did."""
     divergence: str | None
     viser_version: str
+    notes: tuple[str, ...] = ()
+    """How the recording was read, where a person should know (a torn ``session.json``); not
+    written into ``replay.json``."""
 
     @property
     def index(self) -> Path:
@@ -189,21 +192,29 @@ def write_replay3d(motion: EpisodeMotion, out: str | Path) -> Replay3D:
         identical=motion.identical,
         divergence=motion.divergence,
         viser_version=viser.__version__,
+        notes=tuple(motion.notes),
     )
-    manifest = {k: v for k, v in asdict(result).items() if k != "directory"}
+    manifest = {k: v for k, v in asdict(result).items() if k not in ("directory", "notes")}
     (target / "replay.json").write_text(json.dumps(manifest, indent=2) + "\n", encoding="utf-8")
     return result
 
 
-def export_replay3d(source: str | Path, out: str | Path) -> Replay3D:
+def export_replay3d(source: str | Path, out: str | Path, planner: str | None = None) -> Replay3D:
     """Rebuild the session at ``source`` and write its 3D replay into ``out``.
 
+    Args:
+        source: A session directory or its ``session.json``.
+        out: The replay's folder.
+        planner: The planner the person chose instead of the recorded one; without it the
+            recorded planner must be a registered id (nothing a session names is imported).
+
     Raises:
-        ConfigError: ``source`` is not a readable session, its world cannot be rebuilt, or
-            ``out`` cannot take the replay.
+        ConfigError: ``source`` is not a readable session, its world cannot be rebuilt, its
+            planner is not a registered id (and ``planner`` is not given), or ``out`` cannot
+            take the replay.
     """
     _target(out)
-    return write_replay3d(record_motion(source), out)
+    return write_replay3d(record_motion(source, planner=planner), out)
 
 
 def zip_replay3d(directory: str | Path, session_id: str) -> tuple[str, bytes]:

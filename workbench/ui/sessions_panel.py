@@ -2,7 +2,9 @@
 timeline.
 
 The viewer reads a session's ``events.jsonl`` and frames from disk; it never touches the live
-session, so a past session can be scrubbed while another one runs.
+session, so a past session can be scrubbed while another one runs. One 3D replay is written at
+a time: a press while one is being written is refused (viser runs callbacks in a thread pool,
+so the button's disabled state alone does not stop a second one).
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import threading
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
@@ -234,6 +237,7 @@ class SessionsPanel:
         self.last_export: tuple[str, bytes] | None = None
         self.last_replay: Any = None
         """The last :class:`~workbench.ui.replay3d.Replay3D` written from this panel."""
+        self._replaying = threading.Lock()
         self.export_button.on_click(self._on_export)
         self.replay_button.on_click(self._on_replay)
         self.open_button.on_click(self._on_open)
@@ -277,18 +281,34 @@ class SessionsPanel:
         """Write the current session's 3D replay into its ``replay3d/`` folder and offer it.
 
         The episode is rebuilt in a world of its own (not the live one), so this runs in
-        viser's worker thread without touching the live session.
+        viser's worker thread without touching the live session. Only a registered planner is
+        rebuilt: a session naming planner code is refused (nothing of it is imported).
         """
-        from workbench.ui.replay3d import export_replay3d, zip_replay3d
-
         directory = self.current()
         if directory is None or not (directory / "events.jsonl").is_file():
             self.notify(event.client, "Nothing to replay", "plan an instruction first", "warning")
             return
+        if not self._replaying.acquire(blocking=False):
+            self.notify(
+                event.client, "3D replay busy", "a 3D replay is already being written", "warning"
+            )
+            return
+        try:
+            self._write_replay(event, directory)
+        finally:
+            self._replaying.release()
+
+    def _write_replay(self, event: Any, directory: Path) -> None:
+        from workbench.session.replay import RecordedPlannerRefused
+        from workbench.ui.replay3d import export_replay3d, zip_replay3d
+
         self.replay_button.disabled = True
         try:
             replay = export_replay3d(directory, directory / "replay3d")
             name, data = zip_replay3d(replay.directory, replay.session_id)
+        except RecordedPlannerRefused as e:
+            self.notify(event.client, "3D replay refused", str(e), "error")
+            return
         except WorkbenchError as e:
             self.notify(event.client, "3D replay failed", str(e), "error")
             return
@@ -296,6 +316,7 @@ class SessionsPanel:
             self.replay_button.disabled = False
         self.last_replay = replay
         note = "" if replay.identical else f" The rebuilt episode differs: {replay.divergence}."
+        note += "".join(f" Note: {n}." for n in replay.notes)
         self.notify(
             event.client,
             "3D replay written",
