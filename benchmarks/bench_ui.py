@@ -125,7 +125,6 @@ def main(argv: list[str] | None = None) -> int:
         print(f"skipped: {CHROMIUM} not found", file=sys.stderr)
         return 0
 
-    import viser
     from playwright.sync_api import sync_playwright
 
     from workbench.session.live import LiveConfig, LiveSession
@@ -149,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
             with lock:
                 published.append((time.time() * 1000, text))
 
-    app = WorkbenchApp(live, server=viser.ViserServer(host="127.0.0.1", port=0, verbose=False))
+    app = WorkbenchApp(live, host="127.0.0.1", port=0)  # as `serve` builds it: token, checks
     if args.no_follow:
         app.scene_view.follow = False
         app.run_panel.follow.value = False
@@ -170,8 +169,8 @@ def main(argv: list[str] | None = None) -> int:
             )
             page = ctx.new_page()
             page.add_init_script(INIT_JS)
-            query = f"?fixedDpr={args.dpr}" if args.dpr else ""
-            page.goto(f"http://127.0.0.1:{app.port}/{query}")
+            query = f"&fixedDpr={args.dpr}" if args.dpr else ""
+            page.goto(app.url + query)
             page.get_by_role("button", name="Plan", exact=True).wait_for(timeout=30_000)
             time.sleep(4.0)  # SwiftShader compiles shaders once the meshes arrive
 

@@ -236,6 +236,16 @@ def test_the_planner_menu_offers_every_registered_planner(
         assert app.run_panel.status.value == "succeeded", app.run_panel.detail.content
         session = load_export(live.session_dir / "session.json")
         assert session.events[0].config["variant"] == "stepwise"
+        # The planner given to serve is the person's choice: its sessions rebuild in 3D with it.
+        menu.value = SPEC
+        app.run_panel.plan_button.value = True
+        wait_for(lambda: app.run_panel.status.value == "ready", what="status ready")
+        app.run_panel.run_button.value = True
+        wait_for(lambda: app.run_panel.status.value in ("succeeded", "failed"), what="the run")
+        app.wait_idle()
+        app.sessions.replay_button.value = True
+        wait_for(lambda: app.sessions.last_replay is not None, 180, what="the 3D replay")
+        assert not any("refused" in title for title, _, _ in app.notices)
     finally:
         live.close()
         app.close()

@@ -416,3 +416,70 @@ def test_serve_refuses_a_remote_bind_in_one_line() -> None:
     assert p.returncode == 2
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert len(lines) == 1 and "--allow-remote" in lines[0] and "Traceback" not in p.stderr
+
+
+# -- what already held, and must keep holding ---------------------------------------------------
+def test_no_code_path_unpickles_evaluates_or_loads_unsafe_yaml() -> None:
+    import re
+
+    root = Path(__file__).resolve().parents[1] / "workbench"
+    banned = re.compile(
+        r"\bimport pickle\b|\bpickle\.|\bmarshal\.loads|\bshelve\.|(?<![\w.])eval\(|(?<![\w.])exec\("
+        r"|yaml\.load\((?!.*Loader=_YamlLoader)|yaml\.unsafe_load|yaml\.Loader\b|yaml\.UnsafeLoader"
+    )
+    found = [
+        f"{p.relative_to(root)}:{n}"
+        for p in root.rglob("*.py")
+        for n, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+        if banned.search(line)
+    ]
+    assert found == []
+    import importlib
+
+    import yaml
+
+    scene_file = importlib.import_module("workbench.sim.scene_file")
+    assert issubclass(scene_file._YamlLoader, yaml.SafeLoader)  # the one yaml.load
+
+
+def test_an_instruction_from_the_browser_is_capped(app: WorkbenchApp) -> None:
+    with pytest.raises(CommandRefused, match="too long"):
+        app.live.plan("put the apple away " * 2000)
+
+
+def test_a_kill_9_mid_episode_leaves_every_event_readable(tmp_path: Path) -> None:
+    import json
+    import signal
+    import subprocess
+    import sys
+
+    from workbench.session.export import read_events
+
+    out = tmp_path / "s"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "workbench.cli",
+            "run",
+            "--instruction",
+            "Put a chilled apple slice on the dining table",
+            "--out",
+            str(out),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        events = out / "events.jsonl"
+        wait_for(
+            lambda: events.is_file() and '"subgoal_started"' in events.read_text(), 120, "a step"
+        )
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    lines = events.read_text(encoding="utf-8").splitlines()
+    assert all(json.loads(line)["kind"] for line in lines)
+    assert len(read_events(out)) == len(lines) and lines

@@ -124,7 +124,11 @@ class WorkbenchApp:
             self.prompts = PromptsPanel(gui, self.live.config.prompts_dir, self.notify)
         with tabs.add_tab("Sessions"):
             self.sessions = SessionsPanel(
-                gui, lambda: self.live.sessions_root, lambda: self.live.session_dir, self.notify
+                gui,
+                lambda: self.live.sessions_root,
+                lambda: self.live.session_dir,
+                self.notify,
+                trusted_planner=self.live.config.variant,
             )
 
         self.reasoning_panel = gui.add_panel()

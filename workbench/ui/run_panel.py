@@ -22,6 +22,7 @@ from typing import Any
 from urllib.parse import urlsplit
 
 from workbench.core.errors import WorkbenchError
+from workbench.core.redact import redact_url
 from workbench.session.live import (
     BUSY,
     MAX_SPEED,
@@ -66,6 +67,10 @@ class RunPanel:
             "Backend",
             options=backends,
             initial_value=cfg.provider if cfg.provider in backends else "offline",
+            hint=None
+            if len(backends) > 1
+            else "openai is offered once `workbench serve` is given an endpoint "
+            "(--backend openai --base-url URL --model M, or --endpoint NAME=URL)",
         )
         self.endpoint = gui.add_dropdown(
             "Endpoint",
@@ -78,7 +83,7 @@ class RunPanel:
         )
         self.base_url = gui.add_text(
             "Base URL",
-            cfg.base_url or "",
+            redact_url(cfg.base_url or ""),
             hint="an OpenAI-compatible endpoint, e.g. http://127.0.0.1:8000/v1 "
             "(the key goes only to the command line's endpoints)",
         )
@@ -160,7 +165,10 @@ class RunPanel:
         if self.backend.value == "offline":
             return ModelConfig(provider="offline", chunk_delay_s=base.chunk_delay_s)
         if self.any_endpoint:
-            url = self.base_url.value.strip() or None
+            typed = self.base_url.value.strip()
+            # The field shows a command-line URL without its credentials; typed back, it is that URL.
+            shown = {redact_url(u): u for u in self.endpoints.values()}
+            url = shown.get(typed, typed) or None
         else:
             url = self.endpoints.get(self.endpoint.value)
         return ModelConfig(

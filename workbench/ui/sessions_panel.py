@@ -59,6 +59,19 @@ def session_summary(session_dir: Path) -> dict[str, Any]:
     return out
 
 
+def recorded_planner(session_dir: Path) -> str | None:
+    """The planner a session's ``session_started`` names (read from its first lines)."""
+    try:
+        with (Path(session_dir) / "events.jsonl").open(encoding="utf-8") as f:
+            for _, line in zip(range(4), f, strict=False):
+                if '"kind":"session_started"' in line:
+                    variant = json.loads(line).get("config", {}).get("variant")
+                    return variant if isinstance(variant, str) else None
+    except (OSError, json.JSONDecodeError):
+        return None
+    return None
+
+
 def recent_sessions(root: Path, limit: int = RECENT_LIMIT) -> list[Path]:
     if not root.is_dir():
         return []
@@ -213,11 +226,15 @@ class SessionsPanel:
         sessions_root: Callable[[], Path],
         current: Callable[[], Path | None],
         notify: Notify,
+        trusted_planner: str | None = None,
     ) -> None:
         self.gui = gui
         self.sessions_root = sessions_root
         self.current = current
         self.notify = notify
+        self.trusted_planner = trusted_planner
+        """The planner ``serve`` was started with (``--planner``): a session recorded with it
+        is rebuilt with it, as the person chose it on the command line."""
         self.export_button = gui.add_button(
             "Export", hint="download session.json, transcript.md and the frames (zip)"
         )
@@ -304,7 +321,9 @@ class SessionsPanel:
 
         self.replay_button.disabled = True
         try:
-            replay = export_replay3d(directory, directory / "replay3d")
+            recorded = recorded_planner(directory)
+            chosen = self.trusted_planner if recorded == self.trusted_planner else None
+            replay = export_replay3d(directory, directory / "replay3d", planner=chosen)
             name, data = zip_replay3d(replay.directory, replay.session_id)
         except RecordedPlannerRefused as e:
             self.notify(event.client, "3D replay refused", str(e), "error")
