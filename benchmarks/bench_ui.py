@@ -8,7 +8,12 @@
 3. Server memory after 20 episodes: resident set size after the first and after the last
    episode (target: growth < 50 MB).
 
-Run: ``python benchmarks/bench_ui.py [--episodes 20] [--json]`` (needs /usr/bin/chromium).
+With ``--during-eval N``, figures 1 and 2 are measured while an ``eval alfred`` of N records runs
+with two workers in a process of its own (as the Evaluate tab starts one): the live session and
+the page must stay responsive.
+
+Run: ``python benchmarks/bench_ui.py [--episodes 20] [--during-eval 40] [--json]`` (needs
+/usr/bin/chromium).
 """
 
 from __future__ import annotations
@@ -118,6 +123,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--viewport", default="1600x1000", help="browser window, WIDTHxHEIGHT")
     ap.add_argument("--no-follow", action="store_true", help="switch the follow camera off")
     ap.add_argument("--dpr", type=float, help="fix the 3D view's pixel ratio (viser's fixedDpr)")
+    ap.add_argument(
+        "--during-eval",
+        type=int,
+        metavar="N",
+        help="measure latency while a 2-worker eval alfred of N records runs",
+    )
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--verbose", action="store_true", help="print every event's latency")
     args = ap.parse_args(argv)
@@ -179,6 +190,7 @@ def main(argv: list[str] | None = None) -> int:
             rates: list[float] = []
             events = 0
             outcomes = []
+            evaluation = start_eval(args.during_eval, root) if args.during_eval else None
             for _ in range(args.watched):
                 with lock:
                     published.clear()
@@ -199,6 +211,13 @@ def main(argv: list[str] | None = None) -> int:
                 motion = [b for b in bursts(pose) if len(b) >= 8]
                 rates += [(len(b) - 1) / ((b[-1] - b[0]) / 1000) for b in motion if b[-1] > b[0]]
             results["watched_outcomes"] = outcomes
+            if evaluation is not None:
+                results["during_eval"] = {
+                    "records": args.during_eval,
+                    "still_running": evaluation.poll() is None,
+                }
+                evaluation.kill()
+                evaluation.wait(30)
             results["latency_ms"] = {
                 "samples": len(latencies),
                 "of_events": events,
@@ -266,6 +285,21 @@ def main(argv: list[str] | None = None) -> int:
         )
         print("targets met" if ok else "TARGETS MISSED")
     return 0 if ok else 1
+
+
+def start_eval(records: int, root: Path) -> Any:
+    """``eval alfred`` of ``records`` valid_seen records on two workers, in the background."""
+    import subprocess
+
+    data = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
+    return subprocess.Popen(
+        [
+            sys.executable, "-m", "workbench.cli", "eval", "alfred", "--dataset", str(data),
+            "--sample", str(records), "--workers", "2", "--run", str(root / "eval-run"),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )  # fmt: skip
 
 
 if __name__ == "__main__":

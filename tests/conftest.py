@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _runs_in_a_temporary_folder(tmp_path_factory: pytest.TempPathFactory) -> None:
+    """Evaluations the tests start write their run folders here, not into the checkout."""
+    os.environ.setdefault("WORKBENCH_RUNS_DIR", str(tmp_path_factory.mktemp("runs")))
 
 
 @pytest.fixture(scope="session")

@@ -48,10 +48,10 @@ def require_browser() -> None:
 
 
 @contextmanager
-def served(config: LiveConfig) -> Iterator[WorkbenchApp]:
+def served(config: LiveConfig, **app_options: Any) -> Iterator[WorkbenchApp]:
     """The workbench on a live session of ``config``, on a free port; everything closed after."""
     live = LiveSession(config)
-    app = WorkbenchApp(live, host="127.0.0.1", port=0)  # its own page only: open ``app.url``
+    app = WorkbenchApp(live, host="127.0.0.1", port=0, **app_options)  # open ``app.url``
     live.start()
     assert live.wait_ready(120)
     try:

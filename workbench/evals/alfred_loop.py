@@ -19,11 +19,12 @@ from workbench.core.errors import ConfigError
 from workbench.core.tasks import Task
 from workbench.evals.suite import (
     Executor,
+    OnRow,
     Progress,
     SuiteEvalConfig,
     block,
     build_suite_report,
-    run_local,
+    run_rows,
 )
 from workbench.session.alfred_records import AlfredRecord, record_task
 from workbench.sim import ROOMS
@@ -55,16 +56,26 @@ def evaluate_alfred(
     workers: int = 1,
     progress: Progress | None = None,
     executor: Executor | None = None,
+    on_row: OnRow | None = None,
 ) -> dict[str, Any]:
-    """Run every record closed-loop in its room; the report with SR/GC by task type and room."""
+    """Run every record closed-loop in its room; the report with SR/GC by task type and room.
+
+    ``on_row`` gets each episode's row as it ends (a run folder appends it)."""
     from workbench.evals.fewshot import FewShotConfig, check_fewshot, needs_examples
 
     if needs_examples(cfg.variant):
         check_fewshot(cfg.fewshot or FewShotConfig())
     tasks = alfred_tasks(records)
     t0 = time.perf_counter()
-    rows = executor(tasks, cfg, progress) if executor else run_local(tasks, cfg, progress, workers)
-    report = build_suite_report(rows, cfg, time.perf_counter() - t0)
+    rows = run_rows(tasks, cfg, workers, progress, executor, on_row)
+    return alfred_report(rows, cfg, time.perf_counter() - t0)
+
+
+def alfred_report(
+    rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float
+) -> dict[str, Any]:
+    """The ``kind: alfred`` report of ``rows``: SR/GC overall, by task type and by room."""
+    report = build_suite_report(rows, cfg, wall_s)
     report["kind"] = "alfred"
     rooms = [r for r in ROOMS if any(x.get("room") == r for x in rows)]
     report["by_room"] = {r: block([x for x in rows if x.get("room") == r]) for r in rooms}

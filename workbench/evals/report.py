@@ -75,6 +75,7 @@ def markdown(report: dict[str, Any]) -> str:
                 f"{row['steps']} | {row['replans']} |"
             )
         lines.append("")
+        lines += _categories(report)
     elif kind == "alfred":
         lines += _alfred_markdown(report)
     else:
@@ -120,7 +121,17 @@ def _alfred_markdown(report: dict[str, Any]) -> list[str]:
             f"{row['replans']} |"
         )
     lines.append("")
-    return lines
+    return lines + _categories(report)
+
+
+def _categories(report: dict[str, Any]) -> list[str]:
+    """Why the unsuccessful episodes failed (``workbench/evals/categories.py``)."""
+    cats = report.get("categories")
+    if not cats:
+        return []
+    lines = ["| why it failed | episodes |", "|---|---:|"]
+    lines += [f"| {k} | {v} |" for k, v in cats.items()]
+    return [*lines, ""]
 
 
 _DIFF_COLUMNS = (

@@ -16,7 +16,7 @@ from __future__ import annotations
 import tempfile
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -24,6 +24,7 @@ from typing import Any, Protocol
 from workbench.console import stdout_to_stderr
 from workbench.core.errors import ConfigError, LLMConfigError
 from workbench.core.redact import redact_urls
+from workbench.evals.categories import category, category_counts
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
@@ -48,6 +49,8 @@ class SuiteEvalConfig:
 
 Progress = Callable[[int, int], None]
 """Called with (episodes done, episodes in all) as rows come back."""
+OnRow = Callable[[dict[str, Any]], None]
+"""Called with each episode's row as soon as it ends (a run folder appends it)."""
 
 
 class Executor(Protocol):
@@ -111,6 +114,7 @@ def _declined(task: Task, reason: str) -> dict[str, Any]:
         "injected": 0,
         "stop_reason": f"declined: {reason}",
         "plan_exact": None,
+        "category": "declined",
     }
 
 
@@ -177,10 +181,15 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
             else None
         ),
     }
-    if task.layout is not None:  # what a reader of one record's episode wants to see
-        row["plan"] = [[s["action"], s["object"], s.get("receptacle")] for s in result["plan"]]
-        row["goal_conditions"] = gc.get("conditions", [])
+    # What a reader of one episode wants to see, and what its failure category is read from.
+    row["goal"] = task.goal.model_dump(exclude_defaults=True)
+    row["plan"] = [[s["action"], s["object"], s.get("receptacle")] for s in result["plan"]]
+    row["goal_conditions"] = gc.get("conditions", [])
+    if task.layout is not None:
         row["final_state"] = result["final_state"]
+    if cfg.sessions_dir:
+        row["session"] = str(Path(cfg.sessions_dir) / task.id)
+    row["category"] = category(row)
     return row
 
 
@@ -193,23 +202,35 @@ def run_local(
     cfg: SuiteEvalConfig,
     progress: Progress | None = None,
     workers: int = 1,
+    on_row: OnRow | None = None,
 ) -> list[dict[str, Any]]:
-    """The local executor: in this process, or in a pool of ``workers`` processes."""
-    rows: list[dict[str, Any]] = []
+    """The local executor: in this process, or in a pool of ``workers`` processes.
+
+    ``on_row`` gets each row as its episode ends (in the order they end); the rows returned are
+    in ``tasks`` order.
+    """
+    rows: list[dict[str, Any] | None] = [None] * len(tasks)
+
+    def done(i: int, row: dict[str, Any], count: int) -> None:
+        rows[i] = row
+        if on_row:
+            on_row(row)
+        if progress:
+            progress(count, len(tasks))
+
     if workers <= 1:
         for i, t in enumerate(tasks):
-            rows.append(run_task(t, cfg))
-            if progress:
-                progress(i + 1, len(tasks))
+            done(i, run_task(t, cfg), i + 1)
     else:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            for i, row in enumerate(
-                pool.map(_run_in_worker, [(t, cfg) for t in tasks], chunksize=1)
-            ):
-                rows.append(row)
-                if progress:
-                    progress(i + 1, len(tasks))
-    return rows
+            futures = {pool.submit(_run_in_worker, (t, cfg)): i for i, t in enumerate(tasks)}
+            try:
+                for count, fut in enumerate(as_completed(futures), 1):
+                    done(futures[fut], fut.result(), count)
+            except BaseException:  # stopped (Ctrl-C, Stop) or failed: run nothing more
+                pool.shutdown(wait=False, cancel_futures=True)
+                raise
+    return [r for r in rows if r is not None]
 
 
 def evaluate_suite(
@@ -218,12 +239,14 @@ def evaluate_suite(
     tasks: Iterable[Task] | None = None,
     progress: Progress | None = None,
     executor: Executor | None = None,
+    on_row: OnRow | None = None,
 ) -> dict[str, Any]:
     """Run the suite (or ``tasks``) and build its report.
 
     Args:
         workers: Processes for the local executor (ignored when ``executor`` is given).
         executor: Where the episodes run; :func:`run_local` with ``workers`` when omitted.
+        on_row: Gets each episode's row as it ends.
     """
     from workbench.evals.fewshot import check_fewshot, needs_examples
 
@@ -231,11 +254,27 @@ def evaluate_suite(
         check_fewshot(cfg.fewshot or FewShotConfig())
     todo = list(tasks) if tasks is not None else suite_tasks(cfg.suite)
     t0 = time.perf_counter()
-    if executor is not None:
-        rows = executor(todo, cfg, progress)
-    else:
-        rows = run_local(todo, cfg, progress, workers)
+    rows = run_rows(todo, cfg, workers, progress, executor, on_row)
     return build_suite_report(rows, cfg, time.perf_counter() - t0)
+
+
+def run_rows(
+    tasks: Sequence[Task],
+    cfg: SuiteEvalConfig,
+    workers: int = 1,
+    progress: Progress | None = None,
+    executor: Executor | None = None,
+    on_row: OnRow | None = None,
+) -> list[dict[str, Any]]:
+    """The rows of ``tasks`` from ``executor`` (or the local one); ``on_row`` gets each as it
+    ends (as the executor returns them, for one that is not local)."""
+    if executor is None:
+        return run_local(tasks, cfg, progress, workers, on_row)
+    rows = executor(tasks, cfg, progress)
+    for row in rows:
+        if on_row:
+            on_row(row)
+    return rows
 
 
 def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -265,6 +304,7 @@ def build_suite_report(
         "inject_rate": cfg.inject_rate,
         **head,
         "by_task_type": {t: block([r for r in rows if r["task_type"] == t]) for t in types},
+        "categories": category_counts(rows),
         "redos": sum(r["redos"] for r in rows),
         "injected": sum(r["injected"] for r in rows),
         "llm_calls": sum(r["llm_calls"] for r in rows),

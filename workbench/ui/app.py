@@ -13,8 +13,8 @@ The mental model:
   thread, which updates the panels and the 3D view. Streamed text and motion are coalesced per
   render pass, so a burst of chunks or poses never backs up the runner.
 
-Panels (their labels are part of the interface): **Run**, **Prompts** and **Sessions** in the
-main panel on the left, **Camera** and **Reasoning** on the right.
+Panels (their labels are part of the interface): **Run**, **Evaluate**, **Prompts** and
+**Sessions** in the main panel on the left, **Camera** and **Reasoning** on the right.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ import logging
 import queue
 import threading
 import time
+from pathlib import Path
 from typing import Any
 
 import viser
@@ -32,6 +33,7 @@ from workbench.session.live import LiveSession, Status, failure_kinds, scene_ids
 from workbench.ui.access import Access, guarded_server
 from workbench.ui.camera import CameraPanel, load_frame
 from workbench.ui.controls import ControlGuard
+from workbench.ui.evaluate_panel import EvaluatePanel
 from workbench.ui.prompts_panel import PromptsPanel
 from workbench.ui.reasoning import ReasoningPanel
 from workbench.ui.run_panel import RunPanel
@@ -52,6 +54,8 @@ class WorkbenchApp:
 
     Args:
         live: the session to drive (started by the caller, before or after this app).
+        runs_root: where the Evaluate tab writes and lists runs (``./runs/`` or
+            ``$WORKBENCH_RUNS_DIR`` when omitted).
         server: the viser server to build on; a new one on ``host:port`` when omitted, whose
             handshakes ``access`` checks. (A server passed in is the caller's to protect; its
             control values are checked all the same.)
@@ -66,8 +70,10 @@ class WorkbenchApp:
         host: str = "127.0.0.1",
         port: int = 8080,
         access: Access | None = None,
+        runs_root: Path | None = None,
     ) -> None:
         self.live = live
+        self._runs_root = runs_root
         self.access: Access | None = None
         """The rule the server's handshakes follow (``None`` for a server passed in)."""
         if server is None:
@@ -120,6 +126,14 @@ class WorkbenchApp:
             failures = []
         with tabs.add_tab("Run"):
             self.run_panel = RunPanel(gui, self.live, self.notify, scenes, failures)
+        with tabs.add_tab("Evaluate"):
+            self.evaluate = EvaluatePanel(
+                gui,
+                self.live,
+                self.notify,
+                lambda: self.run_panel.model_config(),
+                runs_root=self._runs_root,
+            )
         with tabs.add_tab("Prompts"):
             self.prompts = PromptsPanel(gui, self.live.config.prompts_dir, self.notify)
         with tabs.add_tab("Sessions"):
@@ -286,6 +300,7 @@ class WorkbenchApp:
 
     def close(self, stop_server: bool = True) -> None:
         self._unsubscribe()
+        self.evaluate.close()
         self._inbox.put(_STOP)
         self._thread.join(5.0)
         if stop_server:

@@ -91,7 +91,13 @@ def cmd_serve(args: argparse.Namespace) -> int:
         live = LiveSession(config)
         if live.alfred_error is not None:
             say(f"error: --alfred: {live.alfred_error} (serving without the ALFRED picker)")
-        app = WorkbenchApp(live, host=args.host, port=args.port, access=access)
+        app = WorkbenchApp(
+            live,
+            host=args.host,
+            port=args.port,
+            access=access,
+            runs_root=Path(args.runs_dir) if args.runs_dir else None,
+        )
         live.start()
         live.wait_ready(120)
 
@@ -151,6 +157,10 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--sessions-dir",
         help="where sessions are written (default: $WORKBENCH_SESSIONS_DIR or ./sessions/)",
+    )
+    p.add_argument(
+        "--runs-dir",
+        help="where the Evaluate tab writes and lists runs (default: $WORKBENCH_RUNS_DIR or ./runs/)",
     )
     p.add_argument(
         "--prompts-dir",
