@@ -105,6 +105,9 @@ def test_start_watch_open_stop_and_resume_a_run(server: WorkbenchApp, page) -> N
     page.get_by_role("option").nth(1).click()
     button(page, "Open episode").click()
     page.get_by_text("(read-only)", exact=False).first.wait_for(timeout=20_000)
+    button(page, "Episode in 3D").click()
+    wait_for(lambda: server.sessions.last_replay is not None, 120, "its 3D replay")
+    assert server.sessions.last_replay.session_id in str(ev._episodes[ev.episode.value]["session"])
 
     # Resume it from Past runs: the rest runs, nothing twice.
     label = next(k for k, p in ev._run_paths.items() if p == run.path)

@@ -126,14 +126,7 @@ class WorkbenchApp:
             failures = []
         with tabs.add_tab("Run"):
             self.run_panel = RunPanel(gui, self.live, self.notify, scenes, failures)
-        with tabs.add_tab("Evaluate"):
-            self.evaluate = EvaluatePanel(
-                gui,
-                self.live,
-                self.notify,
-                lambda: self.run_panel.model_config(),
-                runs_root=self._runs_root,
-            )
+        evaluate_tab = tabs.add_tab("Evaluate")
         with tabs.add_tab("Prompts"):
             self.prompts = PromptsPanel(gui, self.live.config.prompts_dir, self.notify)
         with tabs.add_tab("Sessions"):
@@ -143,6 +136,15 @@ class WorkbenchApp:
                 lambda: self.live.session_dir,
                 self.notify,
                 trusted_planner=self.live.config.variant,
+            )
+        with evaluate_tab:
+            self.evaluate = EvaluatePanel(
+                gui,
+                self.live,
+                self.notify,
+                lambda: self.run_panel.model_config(),
+                runs_root=self._runs_root,
+                replay3d=self.sessions.replay3d,
             )
 
         self.reasoning_panel = gui.add_panel()

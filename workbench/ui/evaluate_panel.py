@@ -11,7 +11,7 @@ command line's), the prompts the ones the Prompts tab edits. Nothing typed is ru
 While it runs, a watcher reads the run folder's ``episodes.jsonl`` twice a second: a progress
 bar (n of N, SR and GC so far, rate, time left), a table of the episodes as they end (sorted and
 filtered by the two menus above it), and an Episode menu that opens one in the session viewer
-below. Stop interrupts the run (its finished episodes stay); Resume finishes a stopped or
+below (or as a 3D replay). Stop interrupts the run (its finished episodes stay); Resume finishes a stopped or
 interrupted one. Past runs (those started in a terminal too) are listed; two of them compare as
 ``workbench eval compare`` does, and a record that flipped shows the two plans side by side.
 """
@@ -145,6 +145,7 @@ class EvaluatePanel:
             ``--allow-browser-endpoints`` any; a run's process gets the key from the
             environment only for the command line's endpoints).
         runs_root: where runs are written and listed (the default root when ``None``).
+        replay3d: writes and offers the 3D replay of a session (the Sessions tab's).
     """
 
     def __init__(
@@ -154,12 +155,14 @@ class EvaluatePanel:
         notify: Notify,
         model: Callable[[], Any],
         runs_root: Path | None = None,
+        replay3d: Callable[[Any, Path], None] | None = None,
     ) -> None:
         from workbench.sim import SUITES
 
         self.live = live
         self.notify = notify
         self.model = model
+        self._replay3d = replay3d
         self.runs_root = Path(runs_root) if runs_root else default_runs_root()
         records = live.alfred_records
         self._datasets: dict[str, tuple[str, str]] = {}
@@ -205,6 +208,9 @@ class EvaluatePanel:
         self.table = gui.add_markdown("_no episodes yet_")
         self.episode = gui.add_dropdown("Episode", options=[NONE], initial_value=NONE)
         self.open_button = gui.add_button("Open episode", hint="in the session viewer below")
+        self.replay_button = gui.add_button(
+            "Episode in 3D", hint="the chosen episode as a 3D replay (a zip to open in a browser)"
+        )
         self.viewer = SessionViewer(gui)
         with gui.add_folder("Past runs"):
             self.runs = gui.add_dropdown("Past run", options=[NONE], initial_value=NONE)
@@ -238,6 +244,7 @@ class EvaluatePanel:
         self.sort.on_update(lambda _: self._show_rows())
         self.filter.on_update(lambda _: self._show_rows())
         self.open_button.on_click(self._on_open)
+        self.replay_button.on_click(self._on_replay)
         self.load_button.on_click(self._on_load)
         self.resume_button.on_click(self._on_resume)
         self.compare_button.on_click(self._on_compare)
@@ -352,15 +359,26 @@ class EvaluatePanel:
         self.status.content = "<sub>stopping after the episodes under way…</sub>"
 
     def _on_open(self, event: Any) -> None:
-        row = self._episodes.get(self.episode.value)
-        session = Path(str(row.get("session"))) if row and row.get("session") else None
-        if session is None or not (session / "events.jsonl").is_file():
-            self.notify(event.client, "No session", "this episode kept no session", "warning")
+        session = self._chosen_session(event)
+        if session is None:
             return
         try:
             self.viewer.open(session)
         except WorkbenchError as e:
             self.notify(event.client, "Cannot open the episode", str(e), "error")
+
+    def _chosen_session(self, event: Any) -> Path | None:
+        row = self._episodes.get(self.episode.value)
+        session = Path(str(row.get("session"))) if row and row.get("session") else None
+        if session is None or not (session / "events.jsonl").is_file():
+            self.notify(event.client, "No session", "pick an episode that kept one", "warning")
+            return None
+        return session
+
+    def _on_replay(self, event: Any) -> None:
+        session = self._chosen_session(event)
+        if session is not None and self._replay3d is not None:
+            self._replay3d(event, session)
 
     def _on_load(self, event: Any) -> None:
         path = self._run_paths.get(self.runs.value)

@@ -301,7 +301,11 @@ class SessionsPanel:
         viser's worker thread without touching the live session. Only a registered planner is
         rebuilt: a session naming planner code is refused (nothing of it is imported).
         """
-        directory = self.current()
+        self.replay3d(event, self.current())
+
+    def replay3d(self, event: Any, directory: Path | None) -> None:
+        """Write the 3D replay of the session at ``directory`` and offer it to whoever asked
+        (one at a time; the Evaluate tab's episodes use it too)."""
         if directory is None or not (directory / "events.jsonl").is_file():
             self.notify(event.client, "Nothing to replay", "plan an instruction first", "warning")
             return
