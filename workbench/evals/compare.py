@@ -113,7 +113,7 @@ def compare_runs(a: str | Path, b: str | Path) -> dict[str, Any]:
         "gc_b": _gc([by_b[i] for i in ids]),
         "delta_sr": round(sr_b - sr_a, 4),
         "ci95": bootstrap_ci(ok_a, ok_b),
-        "mcnemar_p": round(mcnemar_exact(len(gained), len(lost)), 6),
+        "mcnemar_p": float(f"{mcnemar_exact(len(gained), len(lost)):.6g}"),
         "gained": gained,
         "lost": lost,
         "categories": {
@@ -124,8 +124,8 @@ def compare_runs(a: str | Path, b: str | Path) -> dict[str, Any]:
     }
 
 
-def comparison_markdown(c: dict[str, Any]) -> str:
-    """The comparison as Markdown tables."""
+def comparison_markdown(c: dict[str, Any], max_listed: int | None = None) -> str:
+    """The comparison as Markdown tables (at most ``max_listed`` flipped records of each kind)."""
 
     def pct(x: float) -> str:
         return f"{100 * x:.2f}"
@@ -151,6 +151,9 @@ def comparison_markdown(c: dict[str, Any]) -> str:
     for what in ("gained", "lost"):
         if c[what]:
             lines.append(f"{what.capitalize()} (failed in {'A' if what == 'gained' else 'B'}): ")
-            lines += [f"- {i}" for i in c[what]]
+            shown = c[what] if max_listed is None else c[what][:max_listed]
+            lines += [f"- {i}" for i in shown]
+            if len(shown) < len(c[what]):
+                lines.append(f"- … and {len(c[what]) - len(shown)} more")
             lines.append("")
     return "\n".join(lines)

@@ -405,7 +405,7 @@ class EvaluatePanel:
             self.notify(event.client, "Cannot compare", str(e), "error")
             return
         self._compared = ({str(r["id"]): r for r in rows_a}, {str(r["id"]): r for r in rows_b})
-        self.comparison.content = escape_headings(comparison_markdown(result))
+        self.comparison.content = escape_headings(comparison_markdown(result, max_listed=5))
         flips = [f"gained · {i}" for i in result["gained"]] + [
             f"lost · {i}" for i in result["lost"]
         ]
