@@ -146,6 +146,8 @@ class WorkbenchApp:
                 runs_root=self._runs_root,
                 replay3d=self.sessions.replay3d,
             )
+        for control in (self.run_panel.backend, self.run_panel.endpoint, self.run_panel.model):
+            control.on_update(lambda _: self.evaluate.show_backend())
 
         self.reasoning_panel = gui.add_panel()
         with self.reasoning_panel.add_tab("Reasoning"):

@@ -193,6 +193,7 @@ class EvaluatePanel:
         )
         self.inject = gui.add_slider("Inject rate", min=0.0, max=1.0, step=0.05, initial_value=0.0)
         self.workers = gui.add_number("Workers", 2, min=1, max=max(1, os.cpu_count() or 1), step=1)
+        self.backend_note = gui.add_markdown("")
         self.start_button = gui.add_button("Start", hint="run it in a process of its own")
         self.stop_button = gui.add_button(
             "Stop", hint="interrupt the run (its episodes stay)", disabled=True
@@ -237,6 +238,7 @@ class EvaluatePanel:
         self._compared: tuple[dict[str, dict[str, Any]], dict[str, dict[str, Any]]] | None = None
         self._stop = threading.Event()
         self._update_filters()
+        self.show_backend()
         self.refresh_runs()
         self.dataset.on_update(lambda _: self._update_filters())
         self.start_button.on_click(self._on_start)
@@ -291,6 +293,15 @@ class EvaluatePanel:
             for name in API_KEY_ENV_VARS:
                 env.pop(name, None)
         return env
+
+    def show_backend(self) -> None:
+        """Say which backend a run would use (the Run tab's)."""
+        model = self.model()
+        where = f" · {model.model or '?'}" if model.provider != "offline" else ""
+        self.backend_note.content = (
+            f"<sub>backend: {escape(model.provider)}{escape(where)} (the Run tab's); prompts: "
+            "as saved in the Prompts tab</sub>"
+        )
 
     def _update_filters(self) -> None:
         alfred = self._datasets[self.dataset.value][0] == "alfred"
