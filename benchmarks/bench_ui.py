@@ -139,6 +139,7 @@ def main(argv: list[str] | None = None) -> int:
     from playwright.sync_api import sync_playwright
 
     from workbench.session.live import LiveConfig, LiveSession
+    from workbench.console import stdout_to_stderr
     from workbench.ui.app import WorkbenchApp
 
     root = Path(tempfile.mkdtemp(prefix="bench-ui-"))
@@ -260,7 +261,8 @@ def main(argv: list[str] | None = None) -> int:
             ctx.close()
     finally:
         live.close()
-        app.close()
+        with stdout_to_stderr():  # viser says "Server stopped" on stdout; --json owns stdout
+            app.close()
         shutil.rmtree(profile, ignore_errors=True)
         shutil.rmtree(root, ignore_errors=True)
 
