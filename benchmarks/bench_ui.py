@@ -138,8 +138,8 @@ def main(argv: list[str] | None = None) -> int:
 
     from playwright.sync_api import sync_playwright
 
-    from workbench.session.live import LiveConfig, LiveSession
     from workbench.console import stdout_to_stderr
+    from workbench.session.live import LiveConfig, LiveSession
     from workbench.ui.app import WorkbenchApp
 
     root = Path(tempfile.mkdtemp(prefix="bench-ui-"))
