@@ -374,3 +374,32 @@ def test_progress_bar_draws_on_a_terminal_only(monkeypatch) -> None:
             bar(i, 3)
         out = stream.getvalue()
         assert ("3/3" in out and "suite" in out) is drawn, out
+
+
+@needs_alfred
+def test_a_broken_record_between_good_ones_is_one_declined_row(tmp_path) -> None:
+    lines = Path(ALFRED_FILE).read_text(encoding="utf-8").splitlines()
+    good = [json.loads(lines[i]) for i in (3, 37)]
+    no_room = dict(good[0], id="broken/no-room#0", room="garage")
+    crowded = dict(
+        good[0],
+        id="broken/crowded#0",
+        scene="FloorPlanNone",
+        sources=[["Pillow", "ArmChair"]] * 40,
+        object_poses=[{"type": "Pillow", "name": "Pillow_x", "position": {}}],
+    )
+    data = tmp_path / "mixed.jsonl"
+    data.write_text(
+        "\n".join(json.dumps(r) for r in (good[0], no_room, crowded, good[1])) + "\n",
+        encoding="utf-8",
+    )
+    p = wb("eval", "alfred", "--dataset", str(data), "--json", "--report", str(tmp_path / "r"))
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = json.loads(p.stdout)
+    assert out["n"] == 4 and out["declined"] == 2
+    rows = json.loads((tmp_path / "r" / "report.json").read_text())["episodes"]
+    assert [r["id"] for r in rows] == [good[0]["id"], no_room["id"], crowded["id"], good[1]["id"]]
+    for row in rows[1:3]:
+        assert row["stop_reason"].startswith("declined: ") and row["id"] in row["stop_reason"]
+        assert not row["success"]
+    assert rows[0]["success"] and rows[3]["success"]

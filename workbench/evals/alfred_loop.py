@@ -23,6 +23,7 @@ from workbench.evals.suite import (
     SuiteEvalConfig,
     block,
     build_suite_report,
+    declined_row,
     run_local,
 )
 from workbench.session.alfred_records import AlfredRecord, record_task
@@ -36,8 +37,15 @@ PAPER_TABLE1 = {
 """The paper's Table 1, ALFRED valid seen: variant -> (row name, SR %, GC %)."""
 
 
-def alfred_tasks(records: Sequence[AlfredRecord]) -> list[Task]:
-    return [record_task(r) for r in records]
+def alfred_tasks(records: Sequence[AlfredRecord]) -> list[Task | dict[str, Any]]:
+    """Each record's task, or its ``declined`` row when it cannot become one."""
+    out: list[Task | dict[str, Any]] = []
+    for r in records:
+        try:
+            out.append(record_task(r))
+        except ConfigError as e:
+            out.append(declined_row(r.id, r.task_type, r.instruction, str(e), r.room))
+    return out
 
 
 def sample(records: Sequence[AlfredRecord], n: int | None) -> list[AlfredRecord]:
@@ -61,15 +69,34 @@ def evaluate_alfred(
 
     if needs_examples(cfg.variant):
         check_fewshot(cfg.fewshot or FewShotConfig())
-    tasks = alfred_tasks(records)
+    items = alfred_tasks(records)
+    tasks = [t for t in items if isinstance(t, Task)]
     t0 = time.perf_counter()
-    rows = executor(tasks, cfg, progress) if executor else run_local(tasks, cfg, progress, workers)
-    report = build_suite_report(rows, cfg, time.perf_counter() - t0)
+    ran = executor(tasks, cfg, progress) if executor else run_local(tasks, cfg, progress, workers)
+    rows = _in_order(items, ran)
+    report = build_suite_report(rows, cfg, time.perf_counter() - t0, planned=len(items))
     report["kind"] = "alfred"
     rooms = [r for r in ROOMS if any(x.get("room") == r for x in rows)]
     report["by_room"] = {r: block([x for x in rows if x.get("room") == r]) for r in rooms}
     report["declined"] = sum(1 for r in rows if str(r["stop_reason"]).startswith("declined"))
     return report
+
+
+def _in_order(
+    items: Sequence[Task | dict[str, Any]], ran: Sequence[dict[str, Any]]
+) -> list[dict[str, Any]]:
+    """Declined rows and the episodes' rows in the records' order (up to an interruption)."""
+    rows: list[dict[str, Any]] = []
+    it = iter(ran)
+    for item in items:
+        if isinstance(item, dict):
+            rows.append(item)
+            continue
+        row = next(it, None)
+        if row is None:  # interrupted: the rest never ran
+            break
+        rows.append(row)
+    return rows
 
 
 def table1(report: dict[str, Any]) -> list[str]:

@@ -13,6 +13,7 @@ them in this process or a local process pool when it is given none.
 
 from __future__ import annotations
 
+import logging
 import tempfile
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -22,13 +23,15 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from workbench.console import stdout_to_stderr
-from workbench.core.errors import ConfigError, LLMConfigError
+from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.core.redact import redact_urls
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
 from workbench.llm.pricing import sum_costs
 from workbench.sim import kind_of, load_world
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -92,12 +95,17 @@ def _world(env: dict[str, Any], task: Task) -> Any:
     return env[key]
 
 
-def _declined(task: Task, reason: str) -> dict[str, Any]:
+def declined_row(
+    task_id: str, task_type: str, instruction: str, reason: str, room: str | None = None
+) -> dict[str, Any]:
+    """The row of an episode that could not run: a failure whose reason names the task."""
+    if task_id not in reason:
+        reason = f"record {task_id}: {reason}"
     return {
-        "id": task.id,
-        "task_type": task.task_type,
-        "instruction": task.instruction,
-        **_layout_fields(task),
+        "id": task_id,
+        "task_type": task_type,
+        "instruction": instruction,
+        **({"room": room} if room is not None else {}),
         "success": False,
         "gc_satisfied": 0,
         "gc_total": 1,
@@ -114,19 +122,46 @@ def _declined(task: Task, reason: str) -> dict[str, Any]:
     }
 
 
+def _declined(task: Task, reason: str) -> dict[str, Any]:
+    room = task.layout.get("room") if task.layout is not None else None
+    return declined_row(task.id, task.task_type, task.instruction, reason, room)
+
+
 def _layout_fields(task: Task) -> dict[str, Any]:
     return {"room": task.layout.get("room")} if task.layout is not None else {}
 
 
 def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
-    """One episode; returns its row for the report."""
-    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+    """One episode; returns its row for the report.
 
+    A task whose world cannot be built, or whose episode raises, is one ``declined`` row (a
+    failure naming the task) and the evaluation goes on; only a model that no task can reach
+    (:class:`LLMConfigError`) stops it.
+    """
     env = _setup(cfg, task.scene)
     try:
-        world = _world(env, task)
-    except ConfigError as e:  # the record names something this workbench cannot build
-        return _declined(task, str(e))
+        return _run_episode(env, task, cfg)
+    except _Settings as e:
+        raise e.error from None
+    except LLMConfigError:
+        raise
+    except Exception as e:  # noqa: BLE001 - one bad record must not lose the others
+        log.warning("task %s declined", task.id, exc_info=True)
+        return _declined(task, str(e) or e.__class__.__name__)
+
+
+class _Settings(Exception):
+    """An error in the evaluation's own settings (prompts, failure kinds): stops it."""
+
+    def __init__(self, error: WorkbenchError) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+
+def _run_episode(env: dict[str, Any], task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
+    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+
+    world = _world(env, task)
     ecfg = EpisodeConfig(
         scene=task.scene,
         seed=task.seed + cfg.seed,
@@ -141,13 +176,16 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     )
     with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
         root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
-        runner = EpisodeRunner(
-            ecfg,
-            world=world,
-            model=env["model"],
-            session_dir=root / task.id,
-            examples=env["examples"],
-        )
+        try:
+            runner = EpisodeRunner(
+                ecfg,
+                world=world,
+                model=env["model"],
+                session_dir=root / task.id,
+                examples=env["examples"],
+            )
+        except WorkbenchError as e:  # the evaluation's settings: the same for every task
+            raise _Settings(e) from None
         result = runner.run()
     if isinstance(runner.error, LLMConfigError):
         raise runner.error  # no task can succeed as configured: stop the evaluation
@@ -194,21 +232,31 @@ def run_local(
     progress: Progress | None = None,
     workers: int = 1,
 ) -> list[dict[str, Any]]:
-    """The local executor: in this process, or in a pool of ``workers`` processes."""
+    """The local executor: in this process, or in a pool of ``workers`` processes.
+
+    Interrupted (Ctrl-C), it returns the rows of the episodes that finished, in order; the
+    report then says it is :data:`INTERRUPTED` with fewer rows than tasks.
+    """
     rows: list[dict[str, Any]] = []
-    if workers <= 1:
-        for i, t in enumerate(tasks):
-            rows.append(run_task(t, cfg))
-            if progress:
-                progress(i + 1, len(tasks))
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for i, row in enumerate(
-                pool.map(_run_in_worker, [(t, cfg) for t in tasks], chunksize=1)
-            ):
-                rows.append(row)
+    try:
+        if workers <= 1:
+            for i, t in enumerate(tasks):
+                rows.append(run_task(t, cfg))
                 if progress:
                     progress(i + 1, len(tasks))
+        else:
+            pool = ProcessPoolExecutor(max_workers=workers)
+            try:
+                for i, row in enumerate(
+                    pool.map(_run_in_worker, [(t, cfg) for t in tasks], chunksize=1)
+                ):
+                    rows.append(row)
+                    if progress:
+                        progress(i + 1, len(tasks))
+            finally:
+                pool.shutdown(wait=True, cancel_futures=True)
+    except KeyboardInterrupt:
+        log.warning("interrupted after %d of %d episodes", len(rows), len(tasks))
     return rows
 
 
@@ -235,7 +283,7 @@ def evaluate_suite(
         rows = executor(todo, cfg, progress)
     else:
         rows = run_local(todo, cfg, progress, workers)
-    return build_suite_report(rows, cfg, time.perf_counter() - t0)
+    return build_suite_report(rows, cfg, time.perf_counter() - t0, planned=len(todo))
 
 
 def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -252,8 +300,9 @@ def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def build_suite_report(
-    rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float
+    rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float, planned: int | None = None
 ) -> dict[str, Any]:
+    """The report of ``rows``; ``planned`` (the tasks there were) marks a run cut short."""
     types = list(dict.fromkeys(r["task_type"] for r in rows))
     head = block(rows)
     report = {
@@ -272,6 +321,7 @@ def build_suite_report(
         "cost_usd": sum_costs(r.get("cost_usd") for r in rows),
         "cached_calls": sum(r.get("cached_calls", 0) for r in rows),
         "wall_s": round(wall_s, 2),
+        **({"interrupted": planned} if planned is not None and planned > len(rows) else {}),
         "config": asdict(cfg),
         "episodes": rows,
     }
