@@ -1,84 +1,30 @@
-"""Rooms built from ALFRED records, their scoring by ALFRED's goal conditions, and the closed loop
-on one real record of each room type.
+"""Rooms built from ALFRED records in the floor plans they were recorded in, ALFRED's 120 floor
+plans from its layout files, and the closed loop on one real record of each room type.
 
-The layouts here are written for the tests (not copied from the data); the closed-loop tests and
-the coverage test read the shared valid_seen file, as ``eval alfred`` does.
+Everything here reads the shared ALFRED data (records and ``floorplans/``), as ``eval alfred``
+does; the geometry checks build specs without rendering, one shared set for all 120 plans.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 from sim_support import sg
 
 from workbench.core.errors import ConfigError
-from workbench.core.types import Goal
 from workbench.evals.alfred_loop import sample
 from workbench.evals.suite import SuiteEvalConfig, run_task
 from workbench.session.alfred_records import find_record, load_records, record_task
-from workbench.sim import ROOMS
-from workbench.sim.household.alfred_room import (
-    RoomLayout,
-    RoomWorlds,
-    base_spec,
-    record_seed,
-    room_spec,
-)
+from workbench.sim.household.alfred_room import RoomLayout, RoomWorlds, built_room, record_seed
+from workbench.sim.household.floorplan import floor_plan_room, floor_plans, load_floor_plan
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
 needs_data = pytest.mark.skipif(not DATA.is_file(), reason="shared ALFRED data not present")
-
-
-def layout(room: str, task_type: str, **kw) -> RoomLayout:
-    return RoomLayout.model_validate(
-        {
-            "id": f"test/{room}-{task_type}/trial_1#0",
-            "scene": ROOMS[room],
-            "room": room,
-            "task_type": task_type,
-            **kw,
-        }
-    )
-
-
-LIVING_STACK = layout(
-    "living_room",
-    "Stack",
-    scene_objects={"RemoteControl": 2, "Box": 1, "KeyChain": 3, "Pillow": 2, "Statue": 1},
-    receptacles=["Sofa", "Box", "Dresser"],
-    sources=[["RemoteControl", "Sofa"], ["Box", "CoffeeTable"]],
-    pddl_params={
-        "object_target": "RemoteControl",
-        "mrecep_target": "Box",
-        "parent_target": "Dresser",
-    },
-)
-KITCHEN_HEAT = layout(
-    "kitchen",
-    "Heat",
-    scene_objects={"Potato": 2, "Knife": 1, "Apple": 3, "Mug": 2, "Egg": 1},
-    receptacles=["Fridge", "Microwave", "DiningTable"],
-    sources=[["Knife", "CounterTop"], ["PotatoSliced", "Fridge"]],
-    pddl_params={"object_target": "Potato", "object_sliced": True, "parent_target": "DiningTable"},
-)
-BATH_TWO = layout(
-    "bathroom",
-    "Pick Two",
-    scene_objects={"SoapBar": 3, "Candle": 1, "Cloth": 1},
-    receptacles=["Cabinet", "Toilet"],
-    sources=[["SoapBar", "Cabinet"]],
-    pddl_params={"object_target": "SoapBar", "parent_target": "Toilet"},
-)
-BED_EXAMINE = layout(
-    "bedroom",
-    "Examine",
-    scene_objects={"AlarmClock": 1, "Book": 2, "Pillow": 1, "Laptop": 1},
-    receptacles=["Dresser", "DeskLamp"],
-    sources=[["AlarmClock", "Dresser"]],
-    pddl_params={"object_target": "AlarmClock", "toggle_target": "DeskLamp"},
-)
+pytestmark = needs_data
 
 
 @pytest.fixture(scope="module")
@@ -88,193 +34,214 @@ def rooms():
     keeper.close()
 
 
+@pytest.fixture(scope="module")
+def plans():
+    """All 120 floor plans, built as specs (no world, no rendering)."""
+    return {name: floor_plan_room(name) for name in floor_plans()}
+
+
 def built(rooms: RoomWorlds, lay: RoomLayout, seed: int = 0):
     world = rooms.get(lay)
     world.reset(record_seed(lay, seed))
     return world
 
 
-def parents(world, typ: str) -> list[str | None]:
-    st = world.state
-    return sorted(
-        (world.controller.type_of(o.parent) if o.parent else None) or ""
-        for o in st.objects.values()
-        if o.active and o.type == typ
+def _footprint_distance(f, xy) -> float:
+    yaw = math.radians(f.facing_deg)
+    fw, right = np.array([math.cos(yaw), math.sin(yaw)]), np.array([math.sin(yaw), -math.cos(yaw)])
+    d = np.asarray(xy) - np.asarray(f.position[:2])
+    return math.hypot(
+        max(abs(d @ fw) - f.size[1] / 2, 0.0), max(abs(d @ right) - f.size[0] / 2, 0.0)
     )
 
 
-@pytest.mark.parametrize(
-    "lay", [LIVING_STACK, KITCHEN_HEAT, BATH_TWO, BED_EXAMINE], ids=lambda x: x.room
-)
-def test_sources_start_in_their_receptacles(rooms: RoomWorlds, lay: RoomLayout) -> None:
-    for seed in (0, 1, 2):
-        world = built(rooms, lay, seed)
-        for typ, where in lay.sources:
-            whole = typ.removesuffix("Sliced")
-            assert where in parents(world, whole), (typ, where, seed)
+def test_all_120_floor_plans_build_with_every_receptacle_where_alfred_has_it(plans) -> None:
+    assert len(plans) == 120
+    kinds = {b.plan.room for b in plans.values()}
+    assert kinds == {"kitchen", "living_room", "bedroom", "bathroom"}
+    for name, b in plans.items():
+        fur = {f.id: f for f in b.spec.furniture}
+        stands_for = {t: fid for fid, t in b.furniture_thor.items()}
+        for p in b.plan.pieces:
+            if p.pose is None:
+                continue
+            assert p.thor_id in stands_for, (name, p.thor_id, b.left_out)
+            f = fur[stands_for[p.thor_id]]
+            assert f.type == p.type
+            xy = b.plan.to_world(p.position[0], p.position[2])
+            assert _footprint_distance(f, xy) <= 0.1, (name, p.thor_id, f.position, f.size)
+            assert (
+                0 <= f.position[0] <= b.spec.room.width and 0 <= f.position[1] <= b.spec.room.depth
+            )
 
 
-def test_closed_containers_start_closed_with_their_contents(rooms: RoomWorlds) -> None:
-    world = built(rooms, BATH_TWO)
-    st = world.state
-    soap_in = [o.parent for o in st.objects.values() if o.type == "SoapBar" and o.parent]
-    cabinet = next(p for p in soap_in if world.controller.type_of(p) == "Cabinet")
-    assert st.furniture[cabinet].open is False
-    world = built(rooms, KITCHEN_HEAT)
-    fridge = next(f for f in world.scene.furniture if world.scene.furniture[f].type == "Fridge")
-    assert world.state.furniture[fridge].open is False
-    assert "Fridge" in parents(world, "Potato")
+def _cells(plan) -> set[tuple[int, int]]:
+    return {(round(x / 0.25), round(z / 0.25)) for x, z in plan.cells}
 
 
-def test_targets_are_present_and_not_already_where_the_goal_wants_them(rooms: RoomWorlds) -> None:
-    world = built(rooms, BATH_TWO)
-    assert len(parents(world, "SoapBar")) >= 2  # Pick Two: at least two of the target type
-    assert "Toilet" not in parents(world, "SoapBar")
-    assert (
-        world.evaluate(
-            Goal(task_type="Pick Two", object_target="SoapBar", parent_target="Toilet")
-        ).satisfied
-        == 0
+def _connected(cells: set[tuple[int, int]], start: tuple[int, int]) -> set[tuple[int, int]]:
+    seen, todo = {start}, [start]
+    while todo:
+        i, j = todo.pop()
+        for n in [(i + a, j + b) for a in (-1, 0, 1) for b in (-1, 0, 1) if a or b]:
+            if n in cells and n not in seen:
+                seen.add(n)
+                todo.append(n)
+    return seen
+
+
+def test_every_interaction_pose_is_on_the_grid_and_reachable_from_every_start(plans) -> None:
+    starts: dict[str, set[tuple[int, int]]] = {}
+    for rec in load_records(DATA):
+        init = rec.model_extra["init_action"]
+        starts.setdefault(rec.model_extra["scene"], set()).add(
+            (round(init["x"] / 0.25), round(init["z"] / 0.25))
+        )
+    split = 0
+    for name, b in plans.items():
+        cells = _cells(b.plan)
+        if len(_connected(cells, next(iter(cells)))) < len(cells):
+            # ALFRED's own file splits the floor (7 of 120): every pose is still on it
+            split += 1
+            for p in b.plan.pieces:
+                if p.pose is not None:
+                    assert (round(p.pose[0] / 0.25), round(p.pose[1] / 0.25)) in cells
+            continue
+        for start in starts.get(name, {next(iter(cells))}):
+            # some recorded starts lie off the grid ALFRED's layout files keep (up to 1.3 m)
+            cell = min(cells, key=lambda c: (c[0] - start[0]) ** 2 + (c[1] - start[1]) ** 2)
+            assert (cell[0] - start[0]) ** 2 + (cell[1] - start[1]) ** 2 <= 30, (name, start)
+            reach = _connected(cells, cell)
+            for p in b.plan.pieces:
+                if p.pose is not None:
+                    cell = (round(p.pose[0] / 0.25), round(p.pose[1] / 0.25))
+                    assert cell in reach, (name, p.thor_id, cell)
+    assert split <= 10
+
+
+def test_valid_seen_records_get_their_floor_plans() -> None:
+    records = load_records(DATA)
+    assert len(records) == 820
+    for rec in sample(records, 160):  # all 820: `benchmarks/bench_floorplans.py`
+        task = record_task(rec)
+        lay = RoomLayout.model_validate(task.layout)
+        assert lay.floor_plan == rec.model_extra["scene"]
+        room = built_room(lay)
+        types = {o.type for o in room.spec.objects}
+        target = rec.pddl_params["object_target"]
+        assert target.removesuffix("Sliced") in types or target in types, rec.id
+        assert room.spec.id == lay.floor_plan
+
+
+RECORDS_SAMPLED = 24
+"""Records (spread over valid_seen) whose worlds are built and reset here."""
+
+
+@pytest.fixture(scope="module")
+def sampled(rooms):
+    out = []
+    for rec in sample(load_records(DATA), RECORDS_SAMPLED):
+        lay = RoomLayout.model_validate(record_task(rec).layout)
+        world = built(rooms, lay)
+        objs = []
+        for oid, info in world.scene.objects.items():
+            spec = info.spec
+            if spec is None or spec.at is None:
+                continue
+            st = world.state.objects[oid]
+            pos, _ = world.scene.pose(oid)
+            objs.append((oid, spec, st.active, st.parent, np.asarray(pos)))
+        out.append((rec, lay, world.state.agent, objs, world.spec))
+    return out
+
+
+def test_record_objects_start_at_their_poses_in_the_receptacle_that_holds_them(sampled) -> None:
+    near, total, in_parent = 0, 0, 0
+    for rec, _lay, _agent, objs, _spec in sampled:
+        for oid, spec, active, parent, pos in objs:
+            if not active:
+                assert spec.optional, (rec.id, oid)  # only what the goal does not name
+                continue
+            total += 1
+            d = float(np.hypot(*(pos[:2] - np.asarray(spec.at[:2]))))
+            near += d <= 0.1
+            in_parent += parent == spec.candidates[0]
+            assert parent in spec.candidates, (rec.id, oid)
+    # measured: about two thirds within 0.1 m, 95% in the receptacle found from the pose
+    assert total > 500 and near / total >= 0.6 and in_parent / total >= 0.9, (
+        near,
+        in_parent,
+        total,
     )
-    world = built(rooms, LIVING_STACK)
-    assert parents(world, "Box") == ["CoffeeTable"]
-    assert "Dresser" not in parents(world, "RemoteControl")
 
 
-def test_the_other_objects_lie_where_their_type_belongs(rooms: RoomWorlds) -> None:
-    world = built(rooms, LIVING_STACK)
-    keys = parents(world, "KeyChain")
-    assert 1 <= len(keys) <= 3 and all(keys)
-    assert "Dresser" not in keys  # extras leave the goal's receptacle free
-    assert parents(world, "Pillow") and set(parents(world, "Pillow")) <= {
-        "Sofa",
-        "ArmChair",
-        "Ottoman",
-        "Bed",
-    }
+def test_the_agent_starts_at_init_action(sampled) -> None:
+    off = []
+    for rec, _lay, agent, _objs, _spec in sampled:
+        init = rec.model_extra["init_action"]
+        plan = load_floor_plan(rec.model_extra["scene"])
+        x, y = plan.to_world(init["x"], init["z"])
+        off.append(math.hypot(agent[0] - x, agent[1] - y))
+        # on the nearest free floor where a piece built wider than ALFRED's stands on the spot
+        assert off[-1] <= 0.5, (rec.id, agent, (x, y))
+        yaw = math.degrees(agent[2])
+        assert abs(((yaw - (90 - init["rotation"])) + 180) % 360 - 180) < 1.0
+    assert sorted(off)[len(off) // 2] <= 0.05
 
 
-def test_a_room_is_deterministic_from_record_and_seed(rooms: RoomWorlds) -> None:
-    def placement(seed: int) -> dict:
-        w = built(rooms, LIVING_STACK, seed)
-        return {o: (s.parent, s.region) for o, s in w.state.objects.items()} | {
-            "agent": tuple(round(v, 6) for v in w.state.agent)
-        }
-
-    a, b, c = placement(0), placement(0), placement(5)
-    assert a == b
-    assert a != c
-    # the annotations of one trial share a room and a seed
-    other = LIVING_STACK.model_copy(update={"id": LIVING_STACK.id.replace("#0", "#2")})
-    assert record_seed(other) == record_seed(LIVING_STACK)
-    assert (
-        room_spec(base_spec(other.scene), other).objects
-        == room_spec(base_spec(LIVING_STACK.scene), LIVING_STACK).objects
-    )
-
-
-def test_a_room_of_the_same_trial_is_reused_and_another_is_built(rooms: RoomWorlds) -> None:
-    w1 = rooms.get(LIVING_STACK)
-    n = rooms.built
-    w2 = rooms.get(LIVING_STACK.model_copy(update={"id": LIVING_STACK.id.replace("#0", "#1")}))
-    assert w1 is w2 and rooms.built == n
-    w3 = rooms.get(LIVING_STACK.model_copy(update={"sources": [["RemoteControl", "ArmChair"]]}))
-    assert w3 is not w1 and rooms.built == n + 1
+def test_closed_containers_start_closed_with_their_contents(sampled) -> None:
+    for rec, _lay, _agent, objs, spec in sampled:
+        openable = {f.id for f in spec.furniture if f.articulation is not None}
+        for f in spec.furniture:
+            assert not f.initial.open
+        inside = [parent for _o, _s, active, parent, _p in objs if active and parent in openable]
+        assert all(p in openable for p in inside), rec.id
 
 
 def test_what_the_workbench_cannot_build_is_declined_with_a_reason() -> None:
-    bad = layout(
-        "bedroom",
-        "Pick",
-        receptacles=["Fridge"],
-        sources=[["Book", "Bed"]],
-        pddl_params={"object_target": "Book", "parent_target": "Fridge"},
-    )
-    with pytest.raises(ConfigError, match="no Fridge"):
-        room_spec(base_spec(bad.scene), bad)
-    ghost = layout(
-        "kitchen",
-        "Pick",
-        sources=[["Hammer", "CounterTop"]],
-        pddl_params={"object_target": "Hammer", "parent_target": "DiningTable"},
-    )
-    with pytest.raises(ConfigError, match="no Hammer"):
-        room_spec(base_spec(ghost.scene), ghost)
+    rec = load_records(DATA)[3]
+    data = rec.model_dump()
+    lay = RoomLayout.model_validate(record_task(rec).layout)
+    with pytest.raises(ConfigError, match="unknown floor plan 'FloorPlan99'"):
+        built_room(lay.model_copy(update={"floor_plan": "FloorPlan99"}))
+    ghost = [
+        *data["object_poses"],
+        {"type": "Hammer", "name": "Hammer_1", "position": {"x": 0, "y": 1, "z": 0}},
+    ]
+    with pytest.raises(ConfigError, match=f"record {rec.id}: the workbench has no Hammer"):
+        built_room(lay.model_copy(update={"object_poses": ghost}))
 
 
-def test_scoring_in_the_new_rooms_on_hand_made_states(rooms: RoomWorlds) -> None:
-    world = built(rooms, BED_EXAMINE)
-    goal = Goal(task_type="Examine", object_target="AlarmClock", toggle_target="DeskLamp")
-    assert world.evaluate(goal).satisfied == 0
-    assert world.execute(sg("Pickup", "AlarmClock")).success
-    assert (world.evaluate(goal).satisfied, world.evaluate(goal).total) == (1, 2)
-    lamp = world.execute(sg("ToggleOn", "DeskLamp"))
-    assert lamp.success
-    assert world.evaluate(goal).success  # holding it with a lamp on near the agent
-
-    world = built(rooms, LIVING_STACK)
-    goal = Goal(
-        task_type="Stack",
-        object_target="RemoteControl",
-        mrecep_target="Box",
-        parent_target="Dresser",
-    )
-    box = next(o for o, s in world.state.objects.items() if s.type == "Box")
-    remote = next(o for o, s in world.state.objects.items() if s.type == "RemoteControl")
-    world.set_open(box, True) if box in world.scene.furniture else None
-    world.place_object(box, "Dresser_1")
-    assert world.evaluate(goal).satisfied == 1
-    world.place_object(remote, box)
-    assert world.evaluate(goal).success
-
-
-def test_scoring_a_sliced_target(rooms: RoomWorlds) -> None:
-    world = built(rooms, KITCHEN_HEAT)
-    goal = Goal(
-        task_type="Heat", object_target="Potato", object_sliced=True, parent_target="DiningTable"
-    )
-    rep = world.evaluate(goal)
-    assert (rep.satisfied, rep.total) == (0, 4)
-    pick = Goal(
-        task_type="Pick", object_target="Potato", object_sliced=True, parent_target="DiningTable"
-    )
-    potato = next(o for o, s in world.state.objects.items() if s.type == "Potato" and s.active)
-    world.place_object(potato, "CounterTop_1")
-    assert world.execute(sg("Pickup", "Knife")).success
-    assert world.execute(sg("Slice", "Potato")).success
-    assert world.evaluate(pick).satisfied == 1  # sliced, but no slice on the table yet
-    assert world.execute(sg("Put", "Knife", "CounterTop")).success
-    assert world.execute(sg("Pickup", "PotatoSliced")).success
-    assert world.execute(sg("Put", "PotatoSliced", "DiningTable")).success
-    assert world.evaluate(pick).success
-    piece = world.state.held or next(
-        o
-        for o, s in world.state.objects.items()
-        if s.type == "PotatoSliced"
-        and s.parent
-        and world.controller.type_of(s.parent) == "DiningTable"
-    )
-    world.state.heated.add(piece)
-    assert world.evaluate(goal).success
-
-
-@needs_data
-def test_every_valid_seen_record_gets_a_room() -> None:
+def test_a_room_of_the_same_trial_is_reused_and_another_is_built(rooms: RoomWorlds) -> None:
     records = load_records(DATA)
-    assert len(records) == 820
-    for rec in records:
-        task = record_task(rec)
-        lay = RoomLayout.model_validate(task.layout)
-        spec = room_spec(base_spec(lay.scene), lay)
-        types = {o.type for o in spec.objects}
-        assert rec.pddl_params["object_target"].removesuffix("Sliced") in types or (
-            rec.pddl_params["object_target"] in types
-        ), rec.id
+    a, b = records[0], records[1]
+    assert a.id.rpartition("#")[0] == b.id.rpartition("#")[0]
+    n = rooms.built
+    w1 = rooms.get(record_task(a).layout)
+    w2 = rooms.get(record_task(b).layout)
+    assert w1 is w2 and rooms.built <= n + 1
+    other = next(
+        r for r in records if r.model_extra["scene"] != a.model_extra["scene"] and r.room == a.room
+    )
+    assert rooms.get(record_task(other).layout) is not w1
 
 
-REAL = {"kitchen": 1, "living_room": 3, "bedroom": 37, "bathroom": 40}
-"""A record of each room type by index in valid_seen: a sliced Heat (a potato in the fridge), a
-Pick, a Stack with a bowl, a Pick Two."""
+def test_a_room_is_deterministic_from_record_and_seed(rooms: RoomWorlds) -> None:
+    lay = RoomLayout.model_validate(record_task(load_records(DATA)[37]).layout)
+    w = built(rooms, lay)
+    first = {
+        o: (s.parent, tuple(np.round(w.scene.pose(o)[0], 4))) for o, s in w.state.objects.items()
+    }
+    w = built(rooms, lay)
+    again = {
+        o: (s.parent, tuple(np.round(w.scene.pose(o)[0], 4))) for o, s in w.state.objects.items()
+    }
+    assert first == again
+
+
+REAL = {"kitchen": 0, "living_room": 369, "bedroom": 287, "bathroom": 225}
+"""A record of each room type by index in valid_seen, each in its own floor plan: a sliced Heat
+(FloorPlan13: a potato in the fridge), a Pick Two, a Stack, a Pick."""
 
 
 @needs_data
@@ -283,8 +250,10 @@ def test_one_real_record_of_each_room_closed_loop(room: str) -> None:
     rec = load_records(DATA)[REAL[room]]
     task = record_task(rec)
     row = run_task(task, SuiteEvalConfig(suite="alfred:test"))
-    assert row["room"] == room
+    assert row["room"] == room and row["floor_plan"] == rec.model_extra["scene"]
     assert row["success"], (row["instruction"], row["plan"], row["goal_conditions"])
+    assert row["expert_path_length"] == rec.model_extra["expert_path_length"]
+    assert row["path_length"] >= len(row["plan"])  # every interaction counts, and the walks
     assert row["gc_satisfied"] == row["gc_total"] >= 1
     g = task.goal
     target = g.object_target + ("Sliced" if g.object_sliced else "")
@@ -306,16 +275,11 @@ def test_records_by_id_index_and_spread_sample() -> None:
     assert {json.dumps(r.task_type) for r in picked} != {json.dumps(records[0].task_type)}
 
 
+@needs_data
 def test_a_laptop_closes_and_opens_as_object_state(rooms: RoomWorlds) -> None:
-    lay = layout(
-        "bedroom",
-        "Examine",
-        scene_objects={"Laptop": 1, "Book": 1},
-        receptacles=["Desk", "DeskLamp"],
-        sources=[["Laptop", "Desk"]],
-        pddl_params={"object_target": "Laptop", "toggle_target": "DeskLamp"},
-    )
-    world = built(rooms, lay)
+    records = load_records(DATA)
+    rec = next(r for r in records if r.pddl_params.get("object_target") == "Laptop")
+    world = built(rooms, RoomLayout.model_validate(record_task(rec).layout))
     assert not world.execute(sg("Open", "Laptop")).success  # laptops start open
     out = world.execute(sg("Close", "Laptop"))
     assert out.success and out.instance

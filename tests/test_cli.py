@@ -379,7 +379,7 @@ def test_progress_bar_draws_on_a_terminal_only(monkeypatch) -> None:
 @needs_alfred
 def test_a_broken_record_between_good_ones_is_one_declined_row(tmp_path) -> None:
     lines = Path(ALFRED_FILE).read_text(encoding="utf-8").splitlines()
-    good = [json.loads(lines[i]) for i in (3, 37)]
+    good = [json.loads(lines[i]) for i in (3, 225)]
     no_room = dict(good[0], id="broken/no-room#0", room="garage")
     crowded = dict(
         good[0],

@@ -298,3 +298,48 @@ def test_substitutions_list_the_differing_names_once() -> None:
         ("Knife", "ButterKnife"),
         ("CounterTop", "DiningTable"),
     ]
+
+
+def _row(success: bool, sat: int, total: int, expert: int | None, length: int | None) -> dict:
+    return {
+        "success": success,
+        "gc_satisfied": sat,
+        "gc_total": total,
+        "expert_path_length": expert,
+        "path_length": length,
+    }
+
+
+def test_path_weighted_figures_as_alfred_computes_them() -> None:
+    from workbench.evals.suite import path_weighted
+
+    rows = [
+        _row(True, 2, 2, 100, 50),  # shorter than the expert: full weight
+        _row(True, 3, 3, 100, 200),  # twice as long: half
+        _row(False, 1, 3, 200, 400),  # a third of its conditions, half weight
+        _row(False, 0, 1, 100, None),  # declined: never ran
+    ]
+    out = path_weighted(rows)
+    assert out["plw_sr"] == pytest.approx((100 * 1 + 100 * 0.5) / 500, abs=1e-4)
+    assert out["plw_gc"] == pytest.approx(
+        (100 * 1 + 100 * 0.5 + 200 * (1 / 3) * 0.5) / 500, abs=1e-4
+    )
+    assert path_weighted([_row(True, 1, 1, None, 10)]) == {}
+
+
+def test_a_walk_counts_alfred_moves_turns_and_looks() -> None:
+    import math
+
+    import numpy as np
+
+    from workbench.sim.household.alfred_actions import walk_actions
+
+    # one metre east (4 moves), a quarter turn north, one metre (4 moves), then face the target
+    # further north at the camera's height: no turn, and the camera comes up 30° to level (2 looks)
+    n, tilt = walk_actions(
+        (0.0, 0.0, 0.0), [np.array([1.0, 0.0]), np.array([1.0, 1.0])], (1.0, 3.0, 1.5), 30, 1.5
+    )
+    assert (n, tilt) == (4 + 1 + 4 + 2, 0)
+    # standing still, turning round to a target behind, looking down at the floor below
+    n, tilt = walk_actions((0.0, 0.0, math.pi / 2), [], (0.0, -1.0, 0.0), 0, 1.5)
+    assert (n, tilt) == (2 + 4, 60)

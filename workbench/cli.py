@@ -71,13 +71,25 @@ def cmd_run(args: argparse.Namespace) -> int:
         fewshot=asdict(fewshot) if fewshot else None,
     )
     examples = ExampleRetriever.from_config(fewshot).render if fewshot else None
+    room = None
+    if world is not None and task is not None and task.layout is not None:
+        from workbench.sim.household.alfred_room import room_block
+
+        with stdout_to_stderr():
+            world.reset(config.seed)  # as the episode starts: what was built, said
+            room = room_block(world)
     with stdout_to_stderr():
         runner = EpisodeRunner(config, world=world, session_dir=args.out, examples=examples)
         if not args.quiet:
             runner.log.subscribe(EpisodeProgress())
         result = runner.run()
     if task is not None and task.layout is not None:
-        result["alfred"] = {k: task.layout[k] for k in ("id", "room", "task_type")}
+        result["alfred"] = {
+            k: task.layout.get(k)
+            for k in ("id", "room", "task_type", "floor_plan", "expert_path_length")
+        }
+        if room is not None:
+            result["room"] = room
     if args.json:
         print(json.dumps(result, indent=2))
     elif task is not None and task.layout is not None and result["goal_conditions"]:

@@ -99,6 +99,10 @@ def _in_order(
     return rows
 
 
+def _pct(x: float | None) -> str:
+    return "—" if x is None else f"{100 * x:.2f}"
+
+
 def table1(report: dict[str, Any]) -> list[str]:
     """Markdown lines: the paper's Table 1 rows and this report's row."""
     variant = report.get("variant", "socratic")
@@ -107,15 +111,15 @@ def table1(report: dict[str, Any]) -> list[str]:
         f"| **this run**: `{variant}`, {model.get('provider', 'offline')}"
         f"{'/' + model['model'] if model.get('model') else ''}, inject rate "
         f"{report.get('inject_rate', 0)} | {report['n']} | {100 * report['sr']:.2f} | "
-        f"{100 * report['gc']:.2f} |"
+        f"{100 * report['gc']:.2f} | {_pct(report.get('plw_sr'))} | {_pct(report.get('plw_gc'))} |"
     )
     lines = [
-        "| Method | episodes | SR | GC |",
-        "|---|---:|---:|---:|",
+        "| Method | episodes | SR | GC | PLWSR | PLWGC |",
+        "|---|---:|---:|---:|---:|---:|",
     ]
     for key, (name, sr, gc) in PAPER_TABLE1.items():
         mark = " ← same variant" if key == variant else ""
-        lines.append(f"| paper: {name} (GPT-4o){mark} | 820 | {sr:.2f} | {gc:.2f} |")
+        lines.append(f"| paper: {name} (GPT-4o){mark} | 820 | {sr:.2f} | {gc:.2f} | — | — |")
     lines.append(ours)
     return lines
 

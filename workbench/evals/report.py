@@ -14,7 +14,7 @@ from workbench.evals.alfred import PAPER_TABLE2
 HEADLINE = {
     "plans": ("subgoal_acc", "relaxed_acc"),
     "suite": ("sr", "gc", "subgoal_acc"),
-    "alfred": ("sr", "gc"),
+    "alfred": ("sr", "gc", "plw_sr", "plw_gc"),
 }
 """The metrics the regression gate watches, per report kind."""
 
@@ -92,8 +92,14 @@ def _alfred_markdown(report: dict[str, Any]) -> list[str]:
     lines = [
         head,
         "",
-        f"{report['n']} records ({report.get('declined', 0)} declined); SR {_pct(report['sr'])}%, "
-        f"GC {_pct(report['gc'])}%; {report['steps']} steps, {report['replans']} re-plans, "
+        f"{report['n']} records ({report.get('declined', 0)} declined"
+        + (
+            f", interrupted after {report['n']} of {report['interrupted']}"
+            if report.get("interrupted")
+            else ""
+        )
+        + f"); SR {_pct(report['sr'])}%, GC {_pct(report['gc'])}%, PLWSR "
+        f"{_pct(report.get('plw_sr'))}%, PLWGC {_pct(report.get('plw_gc'))}%; {report['steps']} steps, {report['replans']} re-plans, "
         f"{report.get('injected', 0)} failures injected, {report['llm_calls']} LLM calls, "
         f"{report['tokens']} tokens, {report['wall_s']} s.",
         "",
@@ -101,22 +107,24 @@ def _alfred_markdown(report: dict[str, Any]) -> list[str]:
         "",
         *table1(report),
         "",
-        "| Room | n | SR | GC | steps | re-plans |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| Room | n | SR | GC | PLWSR | PLWGC | steps | re-plans |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for r, row in report.get("by_room", {}).items():
         lines.append(
-            f"| {r} | {row['n']} | {_pct(row['sr'])} | {_pct(row['gc'])} | {row['steps']} | "
+            f"| {r} | {row['n']} | {_pct(row['sr'])} | {_pct(row['gc'])} | "
+            f"{_pct(row.get('plw_sr'))} | {_pct(row.get('plw_gc'))} | {row['steps']} | "
             f"{row['replans']} |"
         )
     lines += [
         "",
-        "| Task type | n | SR | GC | steps | re-plans |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| Task type | n | SR | GC | PLWSR | PLWGC | steps | re-plans |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
     ]
     for t, row in report["by_task_type"].items():
         lines.append(
-            f"| {t} | {row['n']} | {_pct(row['sr'])} | {_pct(row['gc'])} | {row['steps']} | "
+            f"| {t} | {row['n']} | {_pct(row['sr'])} | {_pct(row['gc'])} | "
+            f"{_pct(row.get('plw_sr'))} | {_pct(row.get('plw_gc'))} | {row['steps']} | "
             f"{row['replans']} |"
         )
     lines.append("")

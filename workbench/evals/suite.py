@@ -123,12 +123,18 @@ def declined_row(
 
 
 def _declined(task: Task, reason: str) -> dict[str, Any]:
-    room = task.layout.get("room") if task.layout is not None else None
-    return declined_row(task.id, task.task_type, task.instruction, reason, room)
+    row = declined_row(task.id, task.task_type, task.instruction, reason)
+    return row | _layout_fields(task)
 
 
 def _layout_fields(task: Task) -> dict[str, Any]:
-    return {"room": task.layout.get("room")} if task.layout is not None else {}
+    if task.layout is None:
+        return {}
+    return {
+        "room": task.layout.get("room"),
+        "floor_plan": task.layout.get("floor_plan"),
+        "expert_path_length": task.layout.get("expert_path_length"),
+    }
 
 
 def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
@@ -209,6 +215,7 @@ def _run_episode(env: dict[str, Any], task: Task, cfg: SuiteEvalConfig) -> dict[
         "cached_calls": result.get("cached_calls", 0),
         "injected": sum(1 for e in runner.log.events if e.kind == "failure_injected"),
         "stop_reason": result["stop_reason"],
+        **({"path_length": result["path_length"]} if task.layout is not None else {}),
         "plan_exact": (
             exact_match([s.as_triple() for s in predicted_v1], [tuple(x) for x in expert])
             if expert
@@ -286,6 +293,23 @@ def evaluate_suite(
     return build_suite_report(rows, cfg, time.perf_counter() - t0, planned=len(todo))
 
 
+def path_weighted(rows: list[dict[str, Any]]) -> dict[str, float]:
+    """ALFRED's PLWSR and PLWGC (``models/eval/eval_task.py``): each episode's success and its
+    share of goal conditions, times ``min(1, L*/L)``, summed with weights ``L*`` (the expert's
+    path length) over the sum of ``L*``; an episode that never ran counts as a failure."""
+    weighted = [r for r in rows if r.get("expert_path_length")]
+    total = sum(r["expert_path_length"] for r in weighted)
+    if not weighted or not total:
+        return {}
+    sr = gc = 0.0
+    for r in weighted:
+        ls, length = r["expert_path_length"], r.get("path_length") or 0
+        w = min(1.0, ls / length) if length else 0.0
+        sr += float(r["success"]) * w * ls
+        gc += (r["gc_satisfied"] / r["gc_total"] if r["gc_total"] else 0.0) * w * ls
+    return {"plw_sr": round(sr / total, 4), "plw_gc": round(gc / total, 4)}
+
+
 def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
     total = sum(r["gc_total"] for r in rows)
     exact = [r["plan_exact"] for r in rows if r["plan_exact"] is not None]
@@ -294,6 +318,7 @@ def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "sr": round(sum(r["success"] for r in rows) / len(rows), 4) if rows else 0.0,
         "gc": round(sum(r["gc_satisfied"] for r in rows) / total, 4) if total else 0.0,
         "subgoal_acc": round(sum(exact) / len(exact), 4) if exact else None,
+        **path_weighted(rows),
         "steps": sum(r["steps"] for r in rows),
         "replans": sum(r["replans"] for r in rows),
     }

@@ -6,8 +6,9 @@ and any file in the same format load here.
 
 Each record becomes a :class:`~workbench.core.tasks.Task`: its instruction, its goal from
 ``pddl_params`` (scored by the simulator's ALFRED goal conditions, :mod:`workbench.sim.goals`),
-and its room (``room``, ``scene_objects``, ``receptacles``, ``sources``) as the task's layout, from
-which the household kind builds the world (:mod:`workbench.sim.household.alfred_room`). The
+and its room (the floor plan ``scene``, ``object_poses``, ``init_action``, ``object_toggles``,
+``dirty_and_empty``) as the task's layout, from which the household kind builds the floor plan
+the record was recorded in (:mod:`workbench.sim.household.alfred_room`). The
 planner is given the instruction and the world's vocabulary, never these fields.
 
 ``workbench run --alfred``, ``eval alfred`` and the browser's ALFRED picker all read records
@@ -35,10 +36,12 @@ LAYOUT_FIELDS = (
     "id",
     "room",
     "task_type",
-    "scene_objects",
-    "receptacles",
-    "sources",
     "pddl_params",
+    "object_poses",
+    "init_action",
+    "object_toggles",
+    "dirty_and_empty",
+    "expert_path_length",
 )
 """What the world is built from (the environment; the planner sees none of it)."""
 
@@ -105,7 +108,13 @@ def record_task(rec: AlfredRecord) -> Task:
         object_sliced=bool(p.get("object_sliced")),
     )
     data = rec.model_dump()
-    layout = {k: data[k] for k in LAYOUT_FIELDS if k in data} | {"scene": scene}
+    plan = data.get("scene")
+    if not isinstance(plan, str) or not plan:
+        raise ConfigError(f"record {rec.id}: no floor plan (field 'scene', e.g. FloorPlan12)")
+    layout = {k: data[k] for k in LAYOUT_FIELDS if k in data} | {
+        "scene": scene,
+        "floor_plan": plan,
+    }
     rooms = kind_of(scene).rooms
     seed = rooms.seed(layout, 0) if rooms is not None else 0
     return Task(

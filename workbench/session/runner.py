@@ -450,6 +450,7 @@ class EpisodeRunner:
                 else None
             ),
             "final_state": [o.model_dump() for o in final_state],
+            "path_length": _path_length(self.world),
             "session_dir": str(self.session_dir),
             "wall_s": wall,
         }
@@ -469,6 +470,11 @@ class EpisodeRunner:
         except CancelledError:
             self.log.emit(Notice(level="warning", message="stopped by the person"))
             return self.finish("stopped by the person")
+
+
+def _path_length(world: World) -> int | None:
+    length = getattr(world, "path_length", None)
+    return length() if callable(length) else None
 
 
 def build_model(cfg: ModelConfig, send_key: bool = True) -> ChatModel:

@@ -21,6 +21,7 @@ from workbench.sim.registry import (
     ROOMS,
     SCENES,
     SUITES,
+    is_floor_plan,
     is_scene_file,
     kind_of,
     load_scene_file,
@@ -33,6 +34,7 @@ from workbench.sim.scene_file import scene_path, scenes_dir
 from workbench.sim.viewer import JointInfo, MeshPart, RobotView, Viewable
 
 __all__ = [
+    "is_floor_plan",
     "ROOMS",
     "FAILURES",
     "KINDS",

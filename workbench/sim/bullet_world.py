@@ -184,6 +184,10 @@ class BulletWorld:
         """Restore pybullet's state and the logical state of ``snap`` (made by this world)."""
         raise NotImplementedError
 
+    def path_length(self) -> int | None:
+        """The episode's length in ALFRED's low-level actions, where the kind counts them."""
+        return None
+
     def close(self) -> None:
         if not self._closed:
             self._closed = True

@@ -21,6 +21,7 @@ from workbench.core.registry import Registry
 from workbench.core.tasks import Task
 from workbench.core.world import World
 from workbench.sim.failures import FAILURES
+from workbench.sim.household.floorplan import floor_plan_room, load_floor_plan, room_type
 from workbench.sim.household.kind import KIND as HOUSEHOLD
 from workbench.sim.kind import SceneEntry, SceneKind
 from workbench.sim.scene_file import DEFAULT_KIND, read_scene_data, scene_path
@@ -59,8 +60,15 @@ ROOMS: dict[str, str] = {
 """ALFRED's room types and the scene a record's room of that type is built on."""
 
 
+def is_floor_plan(scene_id: str) -> bool:
+    """Whether ``scene_id`` names one of ALFRED's 120 floor plans (``FloorPlan12``)."""
+    return room_type(scene_id) is not None
+
+
 def kind_of(scene_id: str) -> SceneKind:
     """The kind of the registered scene ``scene_id`` (unknown ids raise ``ConfigError``)."""
+    if scene_id not in SCENES and is_floor_plan(scene_id):
+        return HOUSEHOLD
     return KINDS.get(SCENES.get(scene_id).kind)
 
 
@@ -120,6 +128,9 @@ def use_scene(scene: str) -> str:
     """
     if is_scene_file(scene):
         return register_scene_file(scene)
+    if scene not in SCENES and is_floor_plan(scene):
+        load_floor_plan(scene)  # its layout files are there
+        return scene
     SCENES.get(scene)
     return scene
 
@@ -137,6 +148,12 @@ def load_world(scene_id: str, *, width: int = 320, height: int = 240, seed: int 
         ConfigError: unknown scene id. SceneFileError: the scene file does not validate, or it
         is of another kind than the scene is registered as.
     """
+    if scene_id not in SCENES and is_floor_plan(scene_id):
+        room = floor_plan_room(scene_id)
+        world = HOUSEHOLD.build(room.spec, width=width, height=height)
+        world.floor_plan = room
+        world.reset(seed)
+        return world
     entry = SCENES.get(scene_id)
     spec = load_scene_file(scene_file(scene_id))
     if spec.id != scene_id:
@@ -154,6 +171,7 @@ def load_world(scene_id: str, *, width: int = 320, height: int = 240, seed: int 
 
 
 __all__ = [
+    "is_floor_plan",
     "KINDS",
     "ROOMS",
     "SCENES",

@@ -78,6 +78,12 @@ class WorldState:
     just_opened: str | None = None
     """The container the latest action opened, until another action: a Pickup right after an
     Open takes an object from inside it ("open the fridge, take the apple")."""
+    path_length: int = 0
+    """The episode's ALFRED low-level actions so far (moves, turns, looks, interactions)."""
+    horizon: int = 30
+    """The camera's tilt below level in ALFRED's 15° steps (for counting looks)."""
+    walked: list[tuple[float, float]] = field(default_factory=list)
+    """Where the agent has walked this episode (world ``(x, y)`` points, for the browser)."""
     put_into: dict[str, str] = field(default_factory=dict)
     """Object type -> the receptacle instance an object of that type was last put into."""
 

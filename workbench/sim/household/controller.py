@@ -35,6 +35,7 @@ import numpy as np
 from workbench.core.types import HOUSEHOLD_ACTIONS, FailureReason, Outcome, Subgoal
 from workbench.core.world import MotionCallback
 from workbench.sim.household import placement, rules
+from workbench.sim.household.alfred_actions import walk_actions
 from workbench.sim.household.camera import EgoCamera
 from workbench.sim.household.motion import Collision, Mover
 from workbench.sim.household.navigation import GoalRequest, NavGrid
@@ -159,6 +160,7 @@ class Controller(SceneQueries):
         if path is None:
             return R.NAVIGATION_FAILED
         wps = grid.waypoints(path, self.agent_xy())
+        start = self.state.agent
         fired = [False]
 
         def midway() -> None:
@@ -173,6 +175,11 @@ class Controller(SceneQueries):
         if not fired[0]:
             midway()
         mover.look_at(np.asarray(point, dtype=float))
+        n, self.state.horizon = walk_actions(
+            start, wps, point, self.state.horizon, self.scene.spec.agent.camera_height
+        )
+        self.state.path_length += n
+        self.state.walked.extend((float(w[0]), float(w[1])) for w in wps)
         return None
 
     # ------------------------------------------------------------------ execute
@@ -190,6 +197,7 @@ class Controller(SceneQueries):
                 subgoal, R.UNKNOWN_OBJECT, f"there is no {subgoal.object} in this scene"
             )
         self._on_motion = on_motion
+        self.state.path_length += 1  # the interaction itself
         handler = {
             "Pickup": self._pickup,
             "Put": self._put,

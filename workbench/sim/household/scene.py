@@ -462,6 +462,11 @@ class KitchenScene:
 
     # ------------------------------------------------------------------ body operations
 
+    def furniture_aabb_centre(self, fid: str) -> np.ndarray:
+        """The centre of a furniture piece's bounding box (world, metres)."""
+        lo, hi = self.furniture_aabb(fid)
+        return (np.asarray(lo) + np.asarray(hi)) / 2
+
     def pose(self, oid: str) -> tuple[np.ndarray, tuple[float, float, float, float]]:
         pos, quat = self.client.getBasePositionAndOrientation(self.objects[oid].body)
         return np.asarray(pos), quat

@@ -217,6 +217,10 @@ class ObjectSpec(_Strict):
     """Override of the type's colour."""
     optional: bool = False
     """Left out of play (not an error) when a seed finds no room for it in any candidate."""
+    at: tuple[float, float, float] | None = None
+    """Where it starts, as a recorded scene has it: world ``(x, y)`` and the recorded height.
+    It goes to the free spot nearest that point on the first candidate (its region nearest that
+    height), before any draw by the seed."""
 
 
 class AgentStartSpec(_Strict):

@@ -21,6 +21,7 @@ runner thread should own it.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -54,6 +55,9 @@ class KitchenWorld(BulletWorld):
     scene: KitchenScene
     controller: Controller
     kind = "household"
+    floor_plan: Any = None
+    """The :class:`~workbench.sim.household.floorplan.BuiltRoom` a floor plan world was built
+    from (``None`` for a hand-made scene)."""
 
     def __init__(self, spec: SceneSpec, *, width: int = 320, height: int = 240) -> None:
         super().__init__(spec, width, height)
@@ -107,6 +111,7 @@ class KitchenWorld(BulletWorld):
             if info.spec is not None:
                 self._place_initial(oid, rng)
         self._place_agent(rng)
+        st.walked = [st.agent[:2]]
         self.controller.sync_physics()
 
     def _candidates(self, oid: str) -> tuple[list[str], list[float]]:
@@ -122,8 +127,36 @@ class KitchenWorld(BulletWorld):
                 weights.append(w / len(insts))
         return ids, weights
 
+    def _place_at(self, oid: str, yaw: float) -> bool:
+        """A recorded start: the free spot nearest ``at`` on the first candidate."""
+        sc, st = self.scene, self.state
+        spec = sc.objects[oid].spec
+        assert spec is not None and spec.at is not None
+        ids, _ = self._candidates(oid)
+        at = np.asarray(spec.at, dtype=float)
+        for owner in ids:
+            regs = list(placement.regions_of(sc, owner))
+            base = sc.furniture[owner].origin[2] if owner in sc.furniture else 0.0
+            regs.sort(key=lambda r: (round(abs(base + r.center[2] - at[2]), 3), r.name))
+            for r in regs:
+                spot = placement.find_spot(sc, st, r, oid, yaw, prefer_xy=at[:2])
+                if spot is not None:
+                    sc.set_pose(oid, spot.position, spot.orientation)
+                    st.objects[oid].parent, st.objects[oid].region = owner, r.name
+                    return True
+        return False
+
     def _place_initial(self, oid: str, rng: np.random.Generator) -> None:
         sc, st = self.scene, self.state
+        spec = sc.objects[oid].spec
+        if spec is not None and spec.at is not None:
+            if self._place_at(oid, placement.base_yaw(sc, oid)):
+                return
+            if spec.optional:
+                st.objects[oid].active = False
+                sc.park(oid)
+                return
+            raise SceneFileError(f"{self.spec.path}: no room for {oid} where it starts")
         ids, weights = self._candidates(oid)
         w = np.asarray(weights, dtype=float) / sum(weights)
         order = [int(k) for k in rng.choice(len(ids), size=len(ids), replace=False, p=w)]
@@ -170,6 +203,10 @@ class KitchenWorld(BulletWorld):
         h = self.spec.agent.camera_height
         eye = np.array([xy[0] + 0.22 * math.cos(yaw), xy[1] + 0.22 * math.sin(yaw), h])
         st.gaze = tuple((eye + 2.0 * np.array([math.cos(yaw), math.sin(yaw), -0.35])).tolist())
+
+    def path_length(self) -> int | None:
+        """ALFRED low-level actions so far (:mod:`workbench.sim.household.alfred_actions`)."""
+        return self.state.path_length
 
     def segmentation(self, camera: str | None = None) -> tuple[EgoCamera, np.ndarray]:
         _, seg = self.camera.render(self.state)
