@@ -129,7 +129,7 @@ def test_a_picked_record_loads_its_room_fills_the_instruction_and_its_goal_is_sc
     app.run_panel.alfred.room.value = "living_room"
     pick(app, VASE)
     assert app.run_panel.instruction.value == record.instruction
-    assert app.live.scene == "livingroom-v1" and app.run_panel.scene.value == "livingroom-v1"
+    assert app.live.scene == "FloorPlan207" and app.run_panel.scene.value == "FloorPlan207"
     assert "record 3" in app.run_panel.alfred.loaded.content
     plan_and_run(app)
     assert status(app) == "succeeded", app.run_panel.detail.content
@@ -224,3 +224,20 @@ def test_serve_with_a_missing_file_says_so_in_one_line_and_serves(tmp_path: Path
     ], err
     assert "Traceback" not in err
     assert proc.returncode == 0, "SIGTERM stops it cleanly"
+
+
+@needs_data
+def test_the_scene_menu_lists_the_floor_plans_by_room_type_and_runs_one_typed(
+    app: WorkbenchApp,
+) -> None:
+    options = list(app.run_panel.scene.options)
+    plans = [o for o in options if o.startswith("FloorPlan")]
+    assert len(plans) == 120 and options.index("kitchen-v1") < options.index(plans[0])
+    numbers = [int(p.removeprefix("FloorPlan")) for p in plans]
+    assert numbers == sorted(numbers)  # kitchens, living rooms, bedrooms, bathrooms
+    app.run_panel.scene.value = "FloorPlan12"
+    wait_for(lambda: app.live.detail == "scene FloorPlan12 loaded", what="FloorPlan12")
+    app.wait_idle()
+    app.run_panel.instruction.value = "Put an apple in the fridge"
+    plan_and_run(app)
+    assert status(app) == "succeeded"

@@ -69,8 +69,8 @@ def test_pick_a_living_room_record_then_run_it_and_see_its_goal_met(
     option.click()
     page.get_by_text("loaded: record 3 (living_room)", exact=False).wait_for(timeout=60_000)
     assert text_input(page, "Instruction").input_value() == VASE
-    assert server.live.scene == "livingroom-v1"
-    assert text_input(page, "Scene").input_value() == "livingroom-v1"
+    assert server.live.scene == "FloorPlan207"
+    assert text_input(page, "Scene").input_value() == "FloorPlan207"
     page.screenshot(path=str(SHOTS / "07-alfred-picked.png"))
     button(page, "Plan").click()
     wait_status(page, ("ready",), 60)

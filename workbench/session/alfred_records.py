@@ -112,7 +112,7 @@ def record_task(rec: AlfredRecord) -> Task:
     if not isinstance(plan, str) or not plan:
         raise ConfigError(f"record {rec.id}: no floor plan (field 'scene', e.g. FloorPlan12)")
     layout = {k: data[k] for k in LAYOUT_FIELDS if k in data} | {
-        "scene": scene,
+        "scene": plan,
         "floor_plan": plan,
     }
     rooms = kind_of(scene).rooms
@@ -123,7 +123,7 @@ def record_task(rec: AlfredRecord) -> Task:
         instruction=rec.instruction,
         goal=goal,
         seed=seed,
-        scene=scene,
+        scene=plan,
         expert=tuple(tuple(x) for x in rec.expert_subgoals),
         layout=layout,
     )

@@ -196,7 +196,12 @@ def failure_kinds() -> list[str]:
 
 
 def scene_ids() -> list[str]:
-    return list(SCENES.keys())
+    """The Scene menu: the hand-made scenes, then ALFRED's floor plans by room type (kitchens,
+    living rooms, bedrooms, bathrooms) where their layout files are present."""
+    from workbench.sim.household.floorplan import default_floorplans_dir, floor_plans
+
+    plans = floor_plans() if default_floorplans_dir().is_dir() else []
+    return list(SCENES.keys()) + plans
 
 
 def planner_ids(also: str | None = None) -> list[str]:

@@ -28,7 +28,7 @@ class RoomLayout(BaseModel):
     model_config = ConfigDict(extra="ignore", frozen=True)
     id: str
     scene: str
-    """The household scene kind's scene of the record's room type (``livingroom-v1``)."""
+    """The scene the record runs in: its floor plan (``FloorPlan219``)."""
     floor_plan: str
     """The AI2-THOR floor plan the record was recorded in (``FloorPlan219``)."""
     room: str
@@ -118,6 +118,8 @@ def _layout(layout: dict[str, Any] | RoomLayout) -> RoomLayout:
 class RoomWorlds:
     """Worlds for records, one kept per room type and reused while the room is the same.
 
+    (One per room type, not per floor plan: a worker of ``eval alfred`` holds at most four.)
+
     ``get`` returns a world of the layout's room, not yet reset (reset it with
     :func:`record_seed`); a different room of the same type closes the one kept before.
     """
@@ -138,7 +140,7 @@ class RoomWorlds:
         room = built_room(layout)
         spec = room.spec
         key = spec_key(spec)
-        kept = self._kept.get(layout.scene)
+        kept = self._kept.get(layout.room)
         if kept is not None and kept[0] == key:
             return kept[1]
         if kept is not None:
@@ -146,7 +148,7 @@ class RoomWorlds:
         world = KitchenWorld(spec, width=self.width, height=self.height)
         world.floor_plan = room
         self.built += 1
-        self._kept[layout.scene] = (key, world)
+        self._kept[layout.room] = (key, world)
         return world
 
     def close(self) -> None:
