@@ -79,3 +79,48 @@ def test_pick_a_living_room_record_then_run_it_and_see_its_goal_met(
     page.get_by_text("1/1 met", exact=False).wait_for(timeout=10_000)
     assert page.get_by_text("✓ a Vase is in a CoffeeTable", exact=False).count() == 1
     page.screenshot(path=str(SHOTS / "08-alfred-goal-met.png"))
+
+
+def _trail_points(server: WorkbenchApp) -> int:
+    return len(server.scene_view.trail)
+
+
+@pytest.mark.parametrize(
+    "index, room, plan, shot",
+    [
+        (307, "bedroom", "FloorPlan318", "10-floorplan-bedroom.png"),
+        (225, "bathroom", "FloorPlan413", "11-floorplan-bathroom.png"),
+    ],
+)
+def test_a_picked_record_walks_its_own_floor_plan(
+    server: WorkbenchApp, page, index: int, room: str, plan: str, shot: str
+) -> None:
+    page.get_by_role("tab", name="Run", exact=True).click()
+    choose(page, "Room", room)
+    page.get_by_label("Record", exact=True).click()
+    option = page.get_by_role("option", name=re.compile(rf"^{index} · "))
+    option.wait_for(timeout=10_000)
+    option.click()
+    page.get_by_text(f"loaded: record {index} ({room})", exact=False).wait_for(timeout=60_000)
+    assert server.live.scene == plan and text_input(page, "Scene").input_value() == plan
+    button(page, "Plan").click()
+    wait_status(page, ("ready",), 60)
+    button(page, "Run").click()
+    wait_status(page, ("succeeded", "failed"), 120)
+    assert _trail_points(server) >= 3  # the walked path is drawn on the floor
+    page.screenshot(path=str(SHOTS / shot))
+
+
+def test_a_floor_plan_from_the_scene_menu_with_a_typed_instruction(
+    server: WorkbenchApp, page
+) -> None:
+    page.get_by_role("tab", name="Run", exact=True).click()
+    choose(page, "Scene", "FloorPlan12")
+    page.get_by_text("scene FloorPlan12 loaded", exact=False).wait_for(timeout=60_000)
+    text_input(page, "Instruction").fill("Put an apple in the fridge")
+    button(page, "Plan").click()
+    wait_status(page, ("ready",), 60)
+    button(page, "Run").click()
+    assert wait_status(page, ("succeeded", "failed"), 120) == "succeeded"
+    assert _trail_points(server) >= 3
+    page.screenshot(path=str(SHOTS / "09-floorplan-kitchen.png"))

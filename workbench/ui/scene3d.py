@@ -113,6 +113,9 @@ class SceneView:
         """Render passes that moved something (for tests and benchmarks)."""
         self.poses_sent = 0
         """Frame poses sent to the browser."""
+        self.trail: list[tuple[float, float, float]] = []
+        """Where the agent has walked since the scene loaded (floor points)."""
+        self._trail_handle: Any = None
         self._marker = self.scene.add_icosphere(
             "/target", radius=0.06, color=(255, 196, 0), visible=False
         )
@@ -128,6 +131,7 @@ class SceneView:
         call, which matters with a software renderer). Doors, drawers, indicators, objects and
         the agent keep a frame each, so motion events can move them.
         """
+        self._clear_trail()
         for link in self._links.values():
             if link.frame is not None:
                 link.frame.remove()
@@ -370,6 +374,32 @@ class SceneView:
         w, x, y, z = _wxyz(q)
         yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
         self._agent_pose = (np.asarray(p, dtype=float), yaw)
+        self._extend_trail(np.asarray(p, dtype=float))
+
+    TRAIL_STEP = 0.1
+    """The walked path is drawn as it grows by this much (metres)."""
+
+    def _clear_trail(self) -> None:
+        self.trail = []
+        if self._trail_handle is not None:
+            self._trail_handle.remove()
+            self._trail_handle = None
+
+    def _extend_trail(self, p: np.ndarray) -> None:
+        """The agent's path since the scene loaded, as a line on the floor."""
+        point = (float(p[0]), float(p[1]), 0.02)
+        if self.trail and math.dist(self.trail[-1][:2], point[:2]) < self.TRAIL_STEP:
+            return
+        if self.trail and math.dist(self.trail[-1][:2], point[:2]) > 1.0:
+            self._clear_trail()  # a reset put the agent back at its start
+        self.trail.append(point)
+        if len(self.trail) < 2:
+            return
+        pts = np.asarray(self.trail, dtype=np.float32)
+        segments = np.stack([pts[:-1], pts[1:]], axis=1)
+        self._trail_handle = self.scene.add_line_segments(
+            "/path", segments, colors=(40, 120, 255), thickness=0.03
+        )
 
     def _set_joint(self, inst: str, jname: str, q: float) -> None:
         key = (inst, jname)
