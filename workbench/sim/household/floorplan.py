@@ -437,6 +437,34 @@ class _Layout:
             item.xy = item.xy + centre[0] * f + centre[1] * r
             item.depth, item.width = float(hi[0] - lo[0]), float(hi[1] - lo[1])
 
+    def cut_around_sinks(self) -> None:
+        """A counter that reaches over a sink (or a bathtub) ends at its edge, on the side of
+        the counter's own point: in AI2-THOR the basin is cut into the counter."""
+        for sink in [i for i in self.items if i.type in ("Sink", "Bathtub")]:
+            sr = sink.rect()
+            for it in self.items:
+                if it.type not in SURFACES or it.home is None:
+                    continue
+                r = it.rect()
+                if min(r[2], sr[2]) - max(r[0], sr[0]) <= 0.01 or (
+                    min(r[3], sr[3]) - max(r[1], sr[1]) <= 0.01
+                ):
+                    continue
+                f, right = it.axes()
+                corners = [np.array([x, y]) for x in (sr[0], sr[2]) for y in (sr[1], sr[3])]
+                along = [(c - it.xy) @ right for c in corners]
+                s0, s1 = min(along), max(along)
+                lo, hi = -it.width / 2, it.width / 2
+                home = (it.home - it.xy) @ right
+                if home <= (s0 + s1) / 2:
+                    hi = min(hi, s0)
+                else:
+                    lo = max(lo, s1)
+                if hi - lo < 0.3:
+                    continue
+                it.xy = it.xy + ((lo + hi) / 2) * right
+                it.width = float(hi - lo)
+
     def separate(self) -> None:
         """Pieces at the same height that overlap are pushed apart (up to 0.4 m each), then
         narrowed; counters, fridges, beds, bathtubs and the pieces a sink brings stay put."""
@@ -596,6 +624,7 @@ def floor_plan_room(
         placed.append((typ, xy, y, lay.parent_of(typ, xy, y)))
         names.append(str(pose.get("name") or typ))
     lay.grow(placed)
+    lay.cut_around_sinks()
     lay.separate()
     lay.inside_walls()
     # parents again, now that counters and tables have their final footprints

@@ -1,0 +1,77 @@
+"""Floor plan benchmark: ALFRED's 120 floor plans built from their layout files.
+
+Run ``python benchmarks/bench_floorplans.py [--plans N]``. Prints, over the floor plans (all 120
+by default): the spec build from the layout files and the world build (pybullet bodies), median
+and max; a reset; one egocentric frame (320x240) in the record with the most objects; and the
+specs of all valid_seen records (what the geometry test samples).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+from _timing import timed
+
+from workbench.console import stdout_to_stderr
+from workbench.session.alfred_records import load_records, record_task
+from workbench.sim.household.alfred_room import RoomLayout, RoomWorlds, built_room, record_seed
+from workbench.sim.household.floorplan import floor_plan_room, floor_plans
+from workbench.sim.household.world import KitchenWorld
+
+DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
+
+
+def _stats(xs: list[float]) -> str:
+    return f"median {1000 * statistics.median(xs):7.1f} ms, max {1000 * max(xs):7.1f} ms"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--plans", type=int, default=120)
+    ap.add_argument("--dataset", default=str(DATA))
+    args = ap.parse_args()
+    specs, worlds, resets = [], [], []
+    with stdout_to_stderr():
+        for name in floor_plans()[: args.plans]:
+            t = time.perf_counter()
+            room = floor_plan_room(name)
+            specs.append(time.perf_counter() - t)
+            t = time.perf_counter()
+            world = KitchenWorld(room.spec)
+            worlds.append(time.perf_counter() - t)
+            t_reset, _ = timed(lambda world=world: world.reset(0), 3)
+            resets.append(t_reset)
+            world.close()
+    print(f"{len(specs)} floor plans (no record: one object of each movable type)")
+    print(f"  spec from the layout files: {_stats(specs)}")
+    print(f"  world (pybullet bodies):    {_stats(worlds)}")
+    print(f"  reset:                      {_stats(resets)}")
+    records = load_records(args.dataset)
+    t = time.perf_counter()
+    layouts = [RoomLayout.model_validate(record_task(r).layout) for r in records]
+    for lay in layouts:
+        built_room(lay)
+    wall = time.perf_counter() - t
+    print(
+        f"{len(layouts)} records' room specs: {wall:5.1f} s ({1000 * wall / len(layouts):.1f} ms each)"
+    )
+    biggest = max(layouts, key=lambda lay: len(lay.object_poses))
+    rooms = RoomWorlds()
+    with stdout_to_stderr():
+        t = time.perf_counter()
+        world = rooms.get(biggest)
+        world.reset(record_seed(biggest))
+        build = time.perf_counter() - t
+        t_frame, _ = timed(world.observe, 10)
+    rooms.close()
+    print(
+        f"the fullest record ({biggest.floor_plan}, {len(biggest.object_poses)} objects): "
+        f"build and reset {1000 * build:.0f} ms, a 320x240 frame {1000 * t_frame:.1f} ms"
+    )
+
+
+if __name__ == "__main__":
+    main()
