@@ -403,3 +403,28 @@ def test_a_broken_record_between_good_ones_is_one_declined_row(tmp_path) -> None
         assert row["stop_reason"].startswith("declined: ") and row["id"] in row["stop_reason"]
         assert not row["success"]
     assert rows[0]["success"] and rows[3]["success"]
+
+
+@needs_alfred
+def test_an_interrupted_evaluation_keeps_the_episodes_it_finished(tmp_path) -> None:
+    import signal
+    import time
+
+    lines = Path(ALFRED_FILE).read_text(encoding="utf-8").splitlines()
+    data = tmp_path / "some.jsonl"
+    data.write_text("\n".join(lines[i] for i in (3, 225, 307, 369, 0)) + "\n", encoding="utf-8")
+    env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
+    cmd = [sys.executable, "-m", "workbench.cli", "eval", "alfred", "--dataset", str(data)]
+    cmd += ["--json", "--report", str(tmp_path / "r"), "--sessions", str(tmp_path / "s")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 300
+    while not list((tmp_path / "s").rglob("session.json")) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)  # as Ctrl-C does, once the first episode has finished
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 130 and "Traceback" not in err, err[-2000:]
+    assert "interrupted after" in err.strip().splitlines()[-1]
+    summary = json.loads(out)
+    assert summary["interrupted"] == 5 and 1 <= summary["n"] < 5
+    rows = json.loads((tmp_path / "r" / "report.json").read_text())["episodes"]
+    assert len(rows) == summary["n"] and rows[0]["id"].endswith("807206#0")

@@ -20,6 +20,11 @@ if TYPE_CHECKING:
 def _gate(report: dict[str, Any], args: argparse.Namespace) -> int:
     from workbench.evals.report import load_report, regressions
 
+    if report.get("interrupted"):
+        print(
+            f"interrupted after {report['n']} of {report['interrupted']} episodes", file=sys.stderr
+        )
+        return 130
     if not args.baseline:
         return 0
     drops = regressions(load_report(args.baseline), report, args.tolerance)

@@ -262,8 +262,8 @@ def run_local(
                         progress(i + 1, len(tasks))
             finally:
                 pool.shutdown(wait=True, cancel_futures=True)
-    except KeyboardInterrupt:
-        log.warning("interrupted after %d of %d episodes", len(rows), len(tasks))
+    except KeyboardInterrupt:  # the report says so (``interrupted``), and the command's exit code
+        pass
     return rows
 
 
