@@ -374,3 +374,57 @@ def test_progress_bar_draws_on_a_terminal_only(monkeypatch) -> None:
             bar(i, 3)
         out = stream.getvalue()
         assert ("3/3" in out and "suite" in out) is drawn, out
+
+
+@needs_alfred
+def test_a_broken_record_between_good_ones_is_one_declined_row(tmp_path) -> None:
+    lines = Path(ALFRED_FILE).read_text(encoding="utf-8").splitlines()
+    good = [json.loads(lines[i]) for i in (3, 225)]
+    no_room = dict(good[0], id="broken/no-room#0", room="garage")
+    crowded = dict(
+        good[0],
+        id="broken/crowded#0",
+        scene="FloorPlanNone",
+        sources=[["Pillow", "ArmChair"]] * 40,
+        object_poses=[{"type": "Pillow", "name": "Pillow_x", "position": {}}],
+    )
+    data = tmp_path / "mixed.jsonl"
+    data.write_text(
+        "\n".join(json.dumps(r) for r in (good[0], no_room, crowded, good[1])) + "\n",
+        encoding="utf-8",
+    )
+    p = wb("eval", "alfred", "--dataset", str(data), "--json", "--report", str(tmp_path / "r"))
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = json.loads(p.stdout)
+    assert out["n"] == 4 and out["declined"] == 2
+    rows = json.loads((tmp_path / "r" / "report.json").read_text())["episodes"]
+    assert [r["id"] for r in rows] == [good[0]["id"], no_room["id"], crowded["id"], good[1]["id"]]
+    for row in rows[1:3]:
+        assert row["stop_reason"].startswith("declined: ") and row["id"] in row["stop_reason"]
+        assert not row["success"]
+    assert rows[0]["success"] and rows[3]["success"]
+
+
+@needs_alfred
+def test_an_interrupted_evaluation_keeps_the_episodes_it_finished(tmp_path) -> None:
+    import signal
+    import time
+
+    lines = Path(ALFRED_FILE).read_text(encoding="utf-8").splitlines()
+    data = tmp_path / "some.jsonl"
+    data.write_text("\n".join(lines[i] for i in (3, 225, 307, 369, 0)) + "\n", encoding="utf-8")
+    env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
+    cmd = [sys.executable, "-m", "workbench.cli", "eval", "alfred", "--dataset", str(data)]
+    cmd += ["--json", "--report", str(tmp_path / "r"), "--sessions", str(tmp_path / "s")]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 300
+    while not list((tmp_path / "s").rglob("session.json")) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)  # as Ctrl-C does, once the first episode has finished
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 130 and "Traceback" not in err, err[-2000:]
+    assert "interrupted after" in err.strip().splitlines()[-1]
+    summary = json.loads(out)
+    assert summary["interrupted"] == 5 and 1 <= summary["n"] < 5
+    rows = json.loads((tmp_path / "r" / "report.json").read_text())["episodes"]
+    assert len(rows) == summary["n"] and rows[0]["id"].endswith("807206#0")

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from workbench import __version__
-from workbench.console import EXIT_FAILED, ProgressBar, say
+from workbench.console import ProgressBar, say
 from workbench.core.errors import ConfigError
 from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
@@ -27,6 +27,13 @@ if TYPE_CHECKING:
 def _gate(report: dict[str, Any], args: argparse.Namespace) -> int:
     from workbench.evals.report import load_report, regressions
 
+    if report.get("interrupted"):
+        resume = f"; `--resume {report['run']}` finishes it" if report.get("run") else ""
+        print(
+            f"interrupted after {report['n']} of {report['interrupted']} episodes{resume}",
+            file=sys.stderr,
+        )
+        return 130
     if not args.baseline:
         return 0
     drops = regressions(load_report(args.baseline), report, args.tolerance)
@@ -120,45 +127,48 @@ def _run(args: argparse.Namespace, spec: dict[str, Any], suite: str, tasks: list
             "workers": args.workers,
             "version": __version__,
             "config": asdict(cfg),
-            "task_ids": [t.id for t in tasks],
+            "task_ids": [_item_id(t) for t in tasks],
         },
     )
     say(f"run: {run.path}")
     return _evaluate_into(run, args, spec["kind"], cfg, tasks, 0.0)
 
 
+def _item_id(item: Any) -> str:
+    """A task's id, or a declined row's (a record that could not become a task)."""
+    return str(item["id"]) if isinstance(item, dict) else item.id
+
+
 def _evaluate_into(
-    run: Any, args: argparse.Namespace, kind: str, cfg: Any, tasks: list[Any], wall_before: float
+    run: Any, args: argparse.Namespace, kind: str, cfg: Any, items: list[Any], wall_before: float
 ) -> int:
-    """Run ``tasks`` appending each row to ``run``; then its report over all of its rows."""
+    """Run ``items`` (tasks, and the declined rows of records that could not become one)
+    appending each row to ``run``; then its report over all of its rows.
+
+    Interrupted (Ctrl-C, the browser's Stop), the run is marked ``stopped`` and reported over
+    the episodes it finished (exit 130); ``--resume`` finishes it.
+    """
     import time
 
     from workbench.evals.alfred_loop import alfred_report
     from workbench.evals.suite import build_suite_report, run_rows
 
     order = {tid: i for i, tid in enumerate(run.meta().get("task_ids") or [])}
+    for row in (i for i in items if isinstance(i, dict)):
+        run.append(row)
+    tasks = [i for i in items if not isinstance(i, dict)]
     t0 = time.perf_counter()
+    state = "finished"
     try:
-        run_rows(
-            tasks,
-            cfg,
-            args.workers,
-            ProgressBar(kind),
-            _executor(args),
-            on_row=run.append,
-        )
+        run_rows(tasks, cfg, args.workers, ProgressBar(kind), _executor(args), on_row=run.append)
     except KeyboardInterrupt:
-        run.update(state="stopped")
-        say(
-            f"stopped: {len(run.rows())} of {len(order)} episodes are in {run.path}; "
-            f"`workbench eval {kind} --resume {run.path}` finishes it"
-        )
-        return EXIT_FAILED
+        state = "stopped"
     rows = sorted(run.rows(), key=lambda r: order.get(str(r["id"]), len(order)))
     wall = wall_before + time.perf_counter() - t0
-    report = (alfred_report if kind == "alfred" else build_suite_report)(rows, cfg, wall)
+    build = alfred_report if kind == "alfred" else build_suite_report
+    report = build(rows, cfg, wall, planned=len(order))
     report["run"] = str(run.path)
-    run.finish(report)
+    run.finish(report, state=state)
     run.update(wall_s=round(wall, 2))
     _emit(report, args)
     return _gate(report, args)
@@ -185,7 +195,7 @@ def _resume(args: argparse.Namespace) -> int:
         raise ConfigError(f"{run.path / 'run.json'}: its config cannot be read ({e})") from None
     tasks = _planned_tasks(meta)
     done = run.done_ids()
-    todo = [t for t in tasks if t.id not in done]
+    todo = [t for t in tasks if _item_id(t) not in done]
     say(f"resuming {run.path}: {len(done)} done, {len(todo)} to run")
     run.update(state="running", pid=os.getpid())
     return _evaluate_into(run, args, kind, cfg, todo, float(meta.get("wall_s") or 0.0))
@@ -203,7 +213,7 @@ def _planned_tasks(meta: dict[str, Any]) -> list[Any]:
         tasks = alfred_tasks(filter_records(records, filters))
     else:
         tasks = suite_tasks(meta["suite"])
-    by_id = {t.id: t for t in tasks}
+    by_id = {_item_id(t): t for t in tasks}
     missing = [i for i in meta.get("task_ids") or [] if i not in by_id]
     if missing:
         raise ConfigError(

@@ -181,8 +181,8 @@ class RunFolder:
             n=report.get("n"),
             sr=report.get("sr"),
             gc=report.get("gc"),
-            plwsr=report.get("plwsr"),
-            plwgc=report.get("plwgc"),
+            plw_sr=report.get("plw_sr"),
+            plw_gc=report.get("plw_gc"),
             categories=report.get("categories"),
         )
         return paths

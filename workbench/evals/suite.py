@@ -13,6 +13,7 @@ them in this process or a local process pool when it is given none.
 
 from __future__ import annotations
 
+import logging
 import tempfile
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -22,7 +23,7 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from workbench.console import stdout_to_stderr
-from workbench.core.errors import ConfigError, LLMConfigError
+from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.core.redact import redact_urls
 from workbench.evals.categories import category, category_counts
 from workbench.evals.fewshot import FewShotConfig
@@ -30,6 +31,8 @@ from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
 from workbench.llm.pricing import sum_costs
 from workbench.sim import kind_of, load_world
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -95,12 +98,17 @@ def _world(env: dict[str, Any], task: Task) -> Any:
     return env[key]
 
 
-def _declined(task: Task, reason: str) -> dict[str, Any]:
+def declined_row(
+    task_id: str, task_type: str, instruction: str, reason: str, room: str | None = None
+) -> dict[str, Any]:
+    """The row of an episode that could not run: a failure whose reason names the task."""
+    if task_id not in reason:
+        reason = f"record {task_id}: {reason}"
     return {
-        "id": task.id,
-        "task_type": task.task_type,
-        "instruction": task.instruction,
-        **_layout_fields(task),
+        "id": task_id,
+        "task_type": task_type,
+        "instruction": instruction,
+        **({"room": room} if room is not None else {}),
         "success": False,
         "gc_satisfied": 0,
         "gc_total": 1,
@@ -118,19 +126,52 @@ def _declined(task: Task, reason: str) -> dict[str, Any]:
     }
 
 
+def _declined(task: Task, reason: str) -> dict[str, Any]:
+    row = declined_row(task.id, task.task_type, task.instruction, reason)
+    return row | _layout_fields(task)
+
+
 def _layout_fields(task: Task) -> dict[str, Any]:
-    return {"room": task.layout.get("room")} if task.layout is not None else {}
+    if task.layout is None:
+        return {}
+    return {
+        "room": task.layout.get("room"),
+        "floor_plan": task.layout.get("floor_plan"),
+        "expert_path_length": task.layout.get("expert_path_length"),
+    }
 
 
 def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
-    """One episode; returns its row for the report."""
-    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+    """One episode; returns its row for the report.
 
+    A task whose world cannot be built, or whose episode raises, is one ``declined`` row (a
+    failure naming the task) and the evaluation goes on; only a model that no task can reach
+    (:class:`LLMConfigError`) stops it.
+    """
     env = _setup(cfg, task.scene)
     try:
-        world = _world(env, task)
-    except ConfigError as e:  # the record names something this workbench cannot build
-        return _declined(task, str(e))
+        return _run_episode(env, task, cfg)
+    except _Settings as e:
+        raise e.error from None
+    except LLMConfigError:
+        raise
+    except Exception as e:  # noqa: BLE001 - one bad record must not lose the others
+        log.warning("task %s declined", task.id, exc_info=True)
+        return _declined(task, str(e) or e.__class__.__name__)
+
+
+class _Settings(Exception):
+    """An error in the evaluation's own settings (prompts, failure kinds): stops it."""
+
+    def __init__(self, error: WorkbenchError) -> None:
+        super().__init__(str(error))
+        self.error = error
+
+
+def _run_episode(env: dict[str, Any], task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
+    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+
+    world = _world(env, task)
     ecfg = EpisodeConfig(
         scene=task.scene,
         seed=task.seed + cfg.seed,
@@ -145,13 +186,16 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
     )
     with tempfile.TemporaryDirectory() as tmp, stdout_to_stderr():
         root = Path(cfg.sessions_dir) if cfg.sessions_dir else Path(tmp)
-        runner = EpisodeRunner(
-            ecfg,
-            world=world,
-            model=env["model"],
-            session_dir=root / task.id,
-            examples=env["examples"],
-        )
+        try:
+            runner = EpisodeRunner(
+                ecfg,
+                world=world,
+                model=env["model"],
+                session_dir=root / task.id,
+                examples=env["examples"],
+            )
+        except WorkbenchError as e:  # the evaluation's settings: the same for every task
+            raise _Settings(e) from None
         result = runner.run()
     if isinstance(runner.error, LLMConfigError):
         raise runner.error  # no task can succeed as configured: stop the evaluation
@@ -175,6 +219,7 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         "cached_calls": result.get("cached_calls", 0),
         "injected": sum(1 for e in runner.log.events if e.kind == "failure_injected"),
         "stop_reason": result["stop_reason"],
+        **({"path_length": result["path_length"]} if task.layout is not None else {}),
         "plan_exact": (
             exact_match([s.as_triple() for s in predicted_v1], [tuple(x) for x in expert])
             if expert
@@ -255,7 +300,24 @@ def evaluate_suite(
     todo = list(tasks) if tasks is not None else suite_tasks(cfg.suite)
     t0 = time.perf_counter()
     rows = run_rows(todo, cfg, workers, progress, executor, on_row)
-    return build_suite_report(rows, cfg, time.perf_counter() - t0)
+    return build_suite_report(rows, cfg, time.perf_counter() - t0, planned=len(todo))
+
+
+def path_weighted(rows: list[dict[str, Any]]) -> dict[str, float]:
+    """ALFRED's PLWSR and PLWGC (``models/eval/eval_task.py``): each episode's success and its
+    share of goal conditions, times ``min(1, L*/L)``, summed with weights ``L*`` (the expert's
+    path length) over the sum of ``L*``; an episode that never ran counts as a failure."""
+    weighted = [r for r in rows if r.get("expert_path_length")]
+    total = sum(r["expert_path_length"] for r in weighted)
+    if not weighted or not total:
+        return {}
+    sr = gc = 0.0
+    for r in weighted:
+        ls, length = r["expert_path_length"], r.get("path_length") or 0
+        w = min(1.0, ls / length) if length else 0.0
+        sr += float(r["success"]) * w * ls
+        gc += (r["gc_satisfied"] / r["gc_total"] if r["gc_total"] else 0.0) * w * ls
+    return {"plw_sr": round(sr / total, 4), "plw_gc": round(gc / total, 4)}
 
 
 def run_rows(
@@ -285,14 +347,16 @@ def block(rows: list[dict[str, Any]]) -> dict[str, Any]:
         "sr": round(sum(r["success"] for r in rows) / len(rows), 4) if rows else 0.0,
         "gc": round(sum(r["gc_satisfied"] for r in rows) / total, 4) if total else 0.0,
         "subgoal_acc": round(sum(exact) / len(exact), 4) if exact else None,
+        **path_weighted(rows),
         "steps": sum(r["steps"] for r in rows),
         "replans": sum(r["replans"] for r in rows),
     }
 
 
 def build_suite_report(
-    rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float
+    rows: list[dict[str, Any]], cfg: SuiteEvalConfig, wall_s: float, planned: int | None = None
 ) -> dict[str, Any]:
+    """The report of ``rows``; ``planned`` (the tasks there were) marks a run cut short."""
     types = list(dict.fromkeys(r["task_type"] for r in rows))
     head = block(rows)
     report = {
@@ -312,6 +376,7 @@ def build_suite_report(
         "cost_usd": sum_costs(r.get("cost_usd") for r in rows),
         "cached_calls": sum(r.get("cached_calls", 0) for r in rows),
         "wall_s": round(wall_s, 2),
+        **({"interrupted": planned} if planned is not None and planned > len(rows) else {}),
         "config": asdict(cfg),
         "episodes": rows,
     }
