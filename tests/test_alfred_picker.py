@@ -156,7 +156,7 @@ def test_an_edited_instruction_in_a_picked_room_is_read_as_typed(app: WorkbenchA
     started = next(e for e in events if e.kind == "session_started")
     assert "task_id" not in started.config
     goals = [e for e in events if e.kind == "goal"]
-    assert all(g.source == "interpreted" for g in goals)
+    assert all(g.source == "planner" for g in goals)
 
 
 @needs_data

@@ -180,10 +180,11 @@ def test_a_typed_instruction_naming_several_objects_has_a_condition_for_each(
 ) -> None:
     from workbench.session.goals import goal_for_instruction
 
-    goal = goal_for_instruction(
+    reading = goal_for_instruction(
         "Rinse the fork and the spoon, then put them in the drawer", w.vocabulary()
     )
-    assert goal is not None
+    goal = reading.goal
+    assert goal is not None and reading.doubt == ""
     assert (goal.task_type, goal.object_target, goal.parent_target) == ("Clean", "Fork", "Drawer")
     assert goal.conditions == [{"object": "Spoon", "parent": "Drawer", "state": "clean"}]
     assert w.evaluate(goal).total == 4

@@ -1,6 +1,7 @@
 """The ``workbench`` command line: run, scenes, prompts, export (and the commands other modules add).
 
-Exit codes: 0 success, 1 an episode ran but failed its goal, 2 bad input (a one-line reason on
+Exit codes: 0 success, 1 an episode ran but failed its goal (or, on a doubtful reading of a
+typed instruction, did not confirm it: ``success`` is null), 2 bad input (a one-line reason on
 stderr, no traceback). ``--json`` prints one JSON object on stdout and nothing else there.
 """
 
@@ -56,13 +57,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     )
     if instruction is None:
         raise ConfigError("give --instruction TEXT or --task ID")
+    goal, goal_source = None, None
+    if task is not None and args.instruction is None:
+        goal, goal_source = task.goal, ("alfred" if task.layout is not None else "task")
+    if args.goal is not None:
+        from workbench.session.goals import parse_goal
+
+        goal, goal_source = parse_goal(args.goal), "user"
     config = EpisodeConfig(
         scene=task.scene if task else scene,
         seed=args.seed if args.seed is not None else (task.seed if task else 0),
         room=task.layout if task is not None else None,
         instruction=instruction,
         task_id=task.id if task else None,
-        goal=task.goal if task and args.instruction is None else None,
+        goal=goal,
+        goal_source=goal_source,
         variant=planner,
         model=model_config_from_args(args),
         inject=args.inject or [],
@@ -244,6 +253,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_scene_arg(run)
     run.add_argument("--instruction", help="what the robot should do")
     run.add_argument("--task", help="a suite task id instead of an instruction (e.g. cool-01)")
+    run.add_argument(
+        "--goal",
+        metavar="CONDITIONS",
+        help="the goal to judge the episode by, e.g. 'Knife in SinkBasin; Mug heated' "
+        "(conditions separated by ';': Type [STATE] [in Receptacle], STATE one of heated, "
+        "cooled, cleaned, sliced, held, on, off, open, closed; a count first: '2 Pencil in "
+        "Drawer'); without it the planner's reading of the instruction is the goal",
+    )
     run.add_argument(
         "--alfred", metavar="FILE.jsonl", help="run an ALFRED record in its room (with --record)"
     )

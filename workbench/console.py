@@ -111,7 +111,11 @@ class EpisodeProgress:
             return
         elif k == "episode_finished":
             goal = f", goal {e.goal.satisfied}/{e.goal.total}" if e.goal else ""
+            source = f" ({e.goal_source} goal)" if e.goal_source else ""
+            verdict = {True: "SUCCEEDED", False: "FAILED", None: "NOT CONFIRMED"}[e.success]
             say(
-                f"{'SUCCEEDED' if e.success else 'FAILED'}: {e.stop_reason}; {e.steps} steps, "
-                f"{e.replans} re-plans, {e.redos} redos, {e.llm_calls} LLM calls{goal}"
+                f"{verdict}: {e.stop_reason}; {e.steps} steps, "
+                f"{e.replans} re-plans, {e.redos} redos, {e.llm_calls} LLM calls{goal}{source}"
             )
+            if e.unconfirmed:
+                say(f"  {e.unconfirmed}")

@@ -48,7 +48,11 @@ class GoalSet(_Event):
     kind: Literal["goal"] = "goal"
     goal: dict[str, Any]
     source: str
-    """``task`` (from the suite) or ``interpreted`` (inferred from the instruction)."""
+    """``task`` (a suite task), ``alfred`` (an ALFRED record), ``user`` (given by the person)
+    or ``planner`` (the planner's reading of the instruction; ``interpreted`` in older
+    sessions)."""
+    doubt: str = ""
+    """For ``planner``: why the reading cannot be trusted ('' when it can)."""
 
 
 class LLMRequest(_Event):
@@ -197,9 +201,15 @@ class Notice(_Event):
 
 class EpisodeFinished(_Event):
     kind: Literal["episode_finished"] = "episode_finished"
-    success: bool
+    success: bool | None
+    """``None``: the plan completed but its goal is a doubtful reading, so success is not
+    claimed (``unconfirmed`` says why)."""
     plan_completed: bool
     goal: GoalReport | None = None
+    goal_source: str = ""
+    """``task``, ``alfred``, ``user`` or ``planner`` ('' when there was no goal)."""
+    unconfirmed: str = ""
+    """Why ``success`` is ``None`` ("goal not confirmed: ...")."""
     final_state: list[ObjectState] = Field(default_factory=list)
     replans: int = 0
     redos: int = 0

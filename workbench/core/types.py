@@ -227,6 +227,20 @@ class Goal(_Model):
     """Explicit extra conditions (tabletop suites): ``{"object": T, "parent": R}`` and the like."""
 
 
+GOAL_SOURCES = ("task", "alfred", "user", "planner")
+"""Where an episode's goal came from: a suite task, an ALFRED record, the person who typed it
+(``run --goal``, the browser's goal field), or the planner's own reading of the instruction."""
+
+
+class GoalReading(_Model):
+    """A goal read from a typed instruction, and whether it can be trusted."""
+
+    goal: Goal | None = None
+    doubt: str = ""
+    """Why a verdict on this goal cannot be trusted ('' when it can): an unsure reading of a
+    phrase, a goal type the instruction does not name, or no goal at all."""
+
+
 class GoalReport(_Model):
     """Goal conditions evaluated on a world: success is all conditions holding."""
 

@@ -134,6 +134,7 @@ def run_task(task: Task, cfg: SuiteEvalConfig) -> dict[str, Any]:
         instruction=task.instruction,
         task_id=task.id,
         goal=task.goal,
+        goal_source="alfred" if task.layout is not None else "task",
         variant=cfg.variant,
         inject_rate=cfg.inject_rate,
         prompts_dir=cfg.prompts_dir,

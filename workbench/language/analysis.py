@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 
+from workbench.language.meaning import PhraseReading
 from workbench.language.mentions import Mention
 from workbench.language.reading import Reading
 
@@ -58,6 +59,9 @@ class TaskAnalysis:
     mentions: tuple[Mention, ...] = ()
     """Every thing named in the instruction, grounded to the scene's types."""
     cues: tuple[str, ...] = field(default_factory=tuple)
+    described: tuple[PhraseReading, ...] = ()
+    """Phrases that describe a thing instead of naming it, and what they were read as
+    (:mod:`.meaning`)."""
     """Human-readable evidence for the reading (``'chilled' → cool it in the fridge``)."""
 
     def lacking(self, names: Iterable[str | None], object_types: Iterable[str]) -> list[str]:

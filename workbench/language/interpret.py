@@ -16,9 +16,12 @@ containers in :mod:`.containers`, and the placed and stacked analyses in :mod:`.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from workbench.language import lexicon as lx
 from workbench.language.analysis import TASK_TYPES, TaskAnalysis
 from workbench.language.examine import ExamineReading
+from workbench.language.meaning import read_meaning
 from workbench.language.mentions import Grounder, find_mentions, repair, tokenize
 from workbench.language.placing import PlacingReading
 from workbench.language.reading import APPLIANCE_OF
@@ -49,10 +52,17 @@ def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> Ta
                 declined=f'the instruction asks the robot not to act ("{said}"), so there is nothing to do',
                 cues=(f"'{' '.join(lead)}' at the start → a prohibition, not a task",),
             )
+    meaning = read_meaning(instruction, tuple(object_types))
+    if meaning.phrases:
+        words = tokenize(meaning.text)
     tokens, fixed = repair(_plain_conjunctions(words), g)
     reading = _Interpreter(instruction, tokens, find_mentions(tokens, g, fixed), g)
+    reading.cues += [f"read '{p.span.text}' as {p.answer()}" for p in meaning.phrases]
     reading.cues += [f"read '{orig}' as '{tokens[i]}'" for i, orig in sorted(fixed.items())]
-    return reading.analyse()
+    analysis = reading.analyse()
+    if meaning.phrases:
+        analysis = replace(analysis, described=meaning.phrases)
+    return analysis
 
 
 def _plain_conjunctions(tokens: list[str]) -> list[str]:

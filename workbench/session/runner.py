@@ -13,7 +13,7 @@ import re
 import threading
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -48,7 +48,7 @@ from workbench.planner.protocol import ExamplesProvider, Limits, Planner, StepVi
 from workbench.planner.registry import PLANNERS
 from workbench.prompts import PromptLibrary
 from workbench.session.export import recording_source, write_exports
-from workbench.session.goals import goal_for_instruction
+from workbench.session.goals import check_goal, goal_for_instruction
 from workbench.session.log import SessionLog, default_sessions_root, new_session_id
 
 logger = logging.getLogger(__name__)
@@ -95,6 +95,9 @@ class EpisodeConfig(BaseModel):
     instruction: str
     task_id: str | None = None
     goal: Goal | None = None
+    goal_source: Literal["task", "alfred", "user"] | None = None
+    """Where ``goal`` came from (``task`` when omitted); without a goal the planner reads one
+    (source ``planner``)."""
     variant: str = "socratic"
     """The planner: a registered id (``socratic``, ``static``, ..., an entry point's name) or a
     spec (``package.module:Factory``, ``/abs/path/file.py:Factory``); see
@@ -272,9 +275,14 @@ class EpisodeRunner:
         )
         self.log = SessionLog(directory, sid)
         self.vocab = world.vocabulary()
+        if config.goal is not None and config.goal_source == "user":
+            checked = check_goal(config.goal, self.vocab.object_types)
+            self.config = config = config.model_copy(update={"goal": checked})
         self.loop: Planner | None = None
         """The episode's planner (built by :meth:`start`)."""
         self.goal: Goal | None = None
+        self.goal_source: str = ""
+        self.goal_doubt: str = ""
         self.result: dict[str, Any] | None = None
         self.error: WorkbenchError | None = None
         """What stopped the episode early (a failed model call, unusable output), if anything."""
@@ -330,11 +338,16 @@ class EpisodeRunner:
         self.log.emit(InstructionGiven(text=cfg.instruction, task_id=cfg.task_id))
         if cfg.goal is not None:
             self.goal = cfg.goal
-            self.log.emit(GoalSet(goal=cfg.goal.model_dump(), source="task"))
+            self.goal_source = cfg.goal_source or "task"
+            self.log.emit(GoalSet(goal=cfg.goal.model_dump(), source=self.goal_source))
         else:
-            self.goal = goal_for_instruction(cfg.instruction, self.vocab)
+            reading = goal_for_instruction(cfg.instruction, self.vocab)
+            self.goal, self.goal_doubt = reading.goal, reading.doubt
+            self.goal_source = "planner"
             if self.goal is not None:
-                self.log.emit(GoalSet(goal=self.goal.model_dump(), source="interpreted"))
+                self.log.emit(
+                    GoalSet(goal=self.goal.model_dump(), source="planner", doubt=self.goal_doubt)
+                )
         for kind, at in self.injections:
             self.world.arm_failure(kind, at)
             self.log.emit(FailureArmed(failure_kind=kind, at_step=at))
@@ -389,7 +402,14 @@ class EpisodeRunner:
         report: GoalReport | None = (
             self.world.evaluate(self.goal) if self.goal is not None else None
         )
-        success = completed and (report.success if report is not None else True)
+        success: bool | None = completed and (report.success if report is not None else True)
+        unconfirmed = ""
+        if completed and self.goal_doubt:
+            # the plan completed, but the goal it is judged by is a doubtful reading: neither a
+            # success nor a failure on it is claimed
+            success = None
+            unconfirmed = f"goal not confirmed: {self.goal_doubt}"
+        goal_source = self.goal_source if self.goal is not None else ""
         final_state = self.world.object_states(touched_only=True)
         steps = [
             {
@@ -408,6 +428,8 @@ class EpisodeRunner:
                 success=success,
                 plan_completed=completed,
                 goal=report,
+                goal_source=goal_source,
+                unconfirmed=unconfirmed,
                 final_state=final_state,
                 replans=st.replans if st else 0,
                 redos=st.redos if st else 0,
@@ -423,6 +445,8 @@ class EpisodeRunner:
         plan = st.plan.subgoals if st and st.plan else []
         self.result = {
             "success": success,
+            "unconfirmed": unconfirmed or None,
+            "goal_source": goal_source or None,
             "plan_completed": completed,
             "stop_reason": reason,
             "instruction": self.config.instruction,

@@ -14,13 +14,13 @@ from pathlib import Path
 from typing import Any
 
 from workbench.core.tasks import Task
-from workbench.core.types import Goal, Vocabulary
+from workbench.core.types import Goal, GoalReading, Vocabulary
 from workbench.core.world import World
 from workbench.sim.failures import FailureKind
 
-GoalReader = Callable[[str, Vocabulary], Goal | None]
+GoalReader = Callable[[str, Vocabulary], Goal | GoalReading | None]
 """Reads the goal of a typed instruction from its words and the scene's vocabulary (``None``
-when nothing can be read)."""
+when nothing can be read); a :class:`GoalReading` also says when the reading is doubtful."""
 
 
 @dataclass(frozen=True)

@@ -93,11 +93,12 @@ def apply_edits(remaining: list[Subgoal], edits: list[Edit], observed: set[str])
 
 
 def _prefer_observed(sg: Subgoal, observed: set[str]) -> Subgoal:
-    """A set-down place the robot has not seen is swapped for a surface it has seen."""
+    """A set-down place the robot has not seen is swapped for a surface it has seen that takes
+    the object."""
     r = sg.receptacle
     if sg.action != "Put" or not r or r in observed or not observed or r not in af.SURFACES:
         return sg
-    alt = next((s for s in af.SURFACES if s in observed), None)
+    alt = next((s for s in af.SURFACES if s in observed and af.accepts(s, sg.object)), None)
     return Subgoal(action="Put", object=sg.object, receptacle=alt) if alt else sg
 
 

@@ -169,19 +169,34 @@ def write_std(
             f"A1: None: {a.declined}.\n"
             "Q2: Which object is the target?\nA2: None; the robot should leave things as they are."
         )
+    described = [(f"What is '{p.span.text}'?", _cap(p.answer()) + ".") for p in a.described]
     if not a.object_target:
-        return (
-            "Q1: What are the sub-tasks of the instruction?\n"
-            "A1: I cannot tell which object the instruction is about; no object of this scene is named.\n"
-            "Q2: Which object is the target?\n"
-            "A2: Unknown. The robot should ask which object is meant.\n"
-            "Q3: Where must the target end up?\n"
-            f"A3: {'Nowhere in particular' if not a.parent_target else _cap(prep(a.parent_target)) + ' the ' + a.parent_target}."
+        unsure = [p for p in a.described if not p.sure]
+        which = (
+            f"I am unsure what '{unsure[0].span.text}' is"
+            if unsure
+            else "I cannot tell which object the instruction is about; no object of this scene is named"
+        )
+        place = (
+            "Nowhere in particular"
+            if not a.parent_target
+            else _cap(prep(a.parent_target)) + " the " + a.parent_target
+        )
+        return _numbered(
+            [
+                *described,
+                ("What are the sub-tasks of the instruction?", which + "."),
+                (
+                    "Which object is the target?",
+                    "Unknown. The robot should ask which object is meant.",
+                ),
+                ("Where must the target end up?", place + "."),
+            ]
         )
     t = a.target
     steps = _steps(a, g, knife_habit)
     gerunds = _gerunds(a)
-    pairs: list[tuple[str, str]] = []
+    pairs: list[tuple[str, str]] = list(described)
     pairs.append(
         (
             "What are the sub-tasks of the instruction?",
@@ -278,6 +293,10 @@ def write_std(
         pairs.append(
             ("Which words of the instruction point to this reading?", "; ".join(a.cues) + ".")
         )
+    return _numbered(pairs)
+
+
+def _numbered(pairs: list[tuple[str, str]]) -> str:
     return "\n".join(f"Q{i}: {q}\nA{i}: {ans}" for i, (q, ans) in enumerate(pairs, start=1))
 
 

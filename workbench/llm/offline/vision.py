@@ -130,6 +130,10 @@ def look(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
         sg = res.subgoal
         if sg.action == "Put":
             res.occupant = _loose_inside(res.target, seen, exclude={sg.object})
+            if res.occupant:
+                # the object and the occupant are both set down while the place is cleared
+                both = set_down_place(seen, sg.object, avoid=res.target, also=res.occupant)
+                res.surface = both or res.surface
         elif sg.object in af.PICKUPABLE:
             res.maybe_in = _closed_container(sg.object, seen)
     return res
@@ -147,8 +151,10 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
     seen = by_type(dets)
     holding, held_seen, believed = read_hand(held_text, dets)
     o, r, act = sg.object, sg.receptacle, sg.action
-    # somewhere to set things down: never the receptacle the step was putting into
-    surface = next((s for s in af.SURFACES if s in seen and s != r), "")
+    # somewhere to set things down: never the receptacle the step was putting into, and only a
+    # place that takes what would be set down there (the held thing, or the step's object)
+    down = holding[0] if holding and act != "Put" else o
+    surface = set_down_place(seen, down, avoid=r)
     base = {"held": holding, "surface": surface}
     if act == "Put":
         return _look_put(sg, o, r or o, seen, held_seen, believed, base)
@@ -218,6 +224,26 @@ def _judge(subgoal_text: str, held_text: str, dets: list[Detection]) -> Seen:
             )
         return Seen.fine(sg, o, f"The {o} is visible and {todo_word}.", **base)
     return Seen.fine(sg, o, f"The {o} is visible and nothing in view prevents {act}.", **base)
+
+
+def set_down_place(
+    seen: dict[str, list[Detection]], obj: str, avoid: str | None = None, also: str = ""
+) -> str:
+    """A surface in view where ``obj`` (and ``also``, when given) can be set down: one that
+    accepts it, never ``avoid``; ``""`` when none in view does."""
+    for s in af.SURFACES:
+        if s in seen and s != avoid and af.accepts(s, obj) and (not also or af.accepts(s, also)):
+            return s
+    return ""
+
+
+def _any_surface_for(obj: str, also: str = "") -> str:
+    """With no fit surface in view: the domain's first surface that takes ``obj`` (and
+    ``also``)."""
+    for s in af.SURFACES:
+        if af.accepts(s, obj) and (not also or af.accepts(s, also)):
+            return s
+    return "CounterTop"
 
 
 def _not_in_view(
@@ -386,7 +412,7 @@ def feedback_text(
     s = str(sg)
     o = sg.object
     p = seen.problem
-    set_down = seen.surface or "CounterTop"
+    set_down = seen.surface or _any_surface_for(o)
     if p == "hidden" and sg.action == "Put":
         c, r = seen.container, seen.target
         what = f"The {r} is not visible. A closed {c} is in view, so the {r} is probably inside it."
@@ -407,7 +433,7 @@ def feedback_text(
         todo = f"Replace {s} with Put({o}, {place})."
     elif p == "occupied":
         what = f"The {seen.target} is taken: {article(seen.container)} is already in it, and there is room for one."
-        aside = seen.surface or "CounterTop"
+        aside = seen.surface or _any_surface_for(o, seen.container)
         todo = (
             f"Insert Put({o}, {aside}), Pickup({seen.container}), Put({seen.container}, {aside}), Pickup({o}) before {s}. "
             f"Set the {o} down, take the {seen.container} out of the {seen.target} and set it aside, then pick the {o} up again."

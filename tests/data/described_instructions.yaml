@@ -1,0 +1,90 @@
+# Instructions written for the tests: things described by use, look, material or place instead of
+# named, with relative and purpose clauses, two similar things in a room, plurals and negation.
+# None is taken from ALFRED's annotations. Each has the goal a person would check ("goal", in the
+# grammar of `workbench run --goal`), and what kind of description it tests ("tests").
+# Run closed loop with the goal given: tests/test_meaning.py (a sample, in CI) and
+# benchmarks/bench_meaning.py (all of them, SR and reading times).
+- {scene: kitchen-v1, tests: use, say: "Put something you would cut bread with in the sink.", goal: "Knife in SinkBasin"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you use to flip pancakes in a drawer.", goal: "Spatula in Drawer"}
+- {scene: kitchen-v1, tests: relative, say: "Put the leafy vegetable you'd make a salad with into the fridge.", goal: "Lettuce in Fridge"}
+- {scene: kitchen-v1, tests: use, say: "Take the thing you serve soup with and leave it on the dining table.", goal: "Ladle in DiningTable"}
+- {scene: kitchen-v1, tests: use, say: "Move something you drink coffee from to the counter.", goal: "Mug in CounterTop"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you boil water for tea in on the dining table.", goal: "Kettle in DiningTable"}
+- {scene: kitchen-v1, tests: purpose, say: "Put something to stir soup with in the sink.", goal: "Spoon in SinkBasin"}
+- {scene: kitchen-v1, tests: purpose, say: "Place a tool for frying eggs on the dining table.", goal: "Pan in DiningTable"}
+- {scene: kitchen-v1, tests: use, say: "Put the item you wash dishes with on the counter.", goal: "DishSponge in CounterTop"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing people sprinkle salt from on the dining table.", goal: "SaltShaker in DiningTable"}
+- {scene: kitchen-v1, tests: look, say: "Put the round red fruit you'd put in a salad in the fridge.", goal: "Tomato in Fridge"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you make mashed potatoes from in the sink.", goal: "Potato in SinkBasin"}
+- {scene: kitchen-v1, tests: relative, say: "Chill the thing that a hen lays.", goal: "Egg cooled"}
+- {scene: kitchen-v1, tests: use, say: "Put something you eat cereal out of in the sink.", goal: "Bowl in SinkBasin"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you would eat spaghetti with on the dining table.", goal: "Fork in DiningTable"}
+- {scene: kitchen-v1, tests: similar, say: "Put something you spread butter with in the drawer.", goal: "ButterKnife in Drawer"}
+- {scene: kitchen-v1, tests: material, say: "Put the glass thing that holds wine on the counter.", goal: "WineBottle in CounterTop"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you cook pasta in on the dining table.", goal: "Pot in DiningTable"}
+- {scene: kitchen-v1, tests: use, say: "Place the thing you use to call your friends on the dining table.", goal: "CellPhone in DiningTable"}
+- {scene: kitchen-v1, tests: use, say: "Put something you read stories in on the dining table.", goal: "Book in DiningTable"}
+- {scene: kitchen-v1, tests: purpose, say: "Put a dish for serving dinner in the sink.", goal: "Plate in SinkBasin"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you season food with black pepper on the dining table.", goal: "PepperShaker in DiningTable"}
+- {scene: kitchen-v1, tests: relative, say: "Put the fruit that keeps the doctor away in the fridge.", goal: "Apple in Fridge"}
+- {scene: kitchen-v1, tests: use, say: "Put the thing you make toast and sandwiches from on the dining table.", goal: "Bread in DiningTable"}
+- {scene: kitchen-v1, tests: use, say: "Warm up something you drink juice from in the microwave and put it on the counter.", goal: "Cup heated in CounterTop"}
+- {scene: kitchen-v1, tests: negation, say: "Put the knife on the dining table, not the butter knife.", goal: "Knife in DiningTable"}
+- {scene: kitchen-v1, tests: similar, say: "Put the sharp thing you would cut tomatoes with in the drawer.", goal: "Knife in Drawer"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you change TV channels with on the couch.", goal: "RemoteControl in Sofa"}
+- {scene: livingroom-v1, tests: use, say: "Put something you water plants with on the coffee table.", goal: "WateringCan in CoffeeTable"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you read the news in on the sofa.", goal: "Newspaper in Sofa"}
+- {scene: livingroom-v1, tests: purpose, say: "Put something to pay with in the drawer.", goal: "CreditCard in Drawer"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you open the front door with on the side table.", goal: "KeyChain in SideTable"}
+- {scene: livingroom-v1, tests: use, say: "Place the thing you tell the time with on the coffee table.", goal: "Watch in CoffeeTable"}
+- {scene: livingroom-v1, tests: use, say: "Put the item you blow your nose with on the coffee table.", goal: "TissueBox in CoffeeTable"}
+- {scene: livingroom-v1, tests: use, say: "Put something you rest your head on on the armchair.", goal: "Pillow in ArmChair"}
+- {scene: livingroom-v1, tests: relative, say: "Put the wax stick that gives a small flame on the coffee table.", goal: "Candle in CoffeeTable"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you put flowers in on the dining table.", goal: "Vase in DiningTable"}
+- {scene: livingroom-v1, tests: use, say: "Put the portable computer that folds shut on the coffee table.", goal: "Laptop in CoffeeTable"}
+- {scene: livingroom-v1, tests: use, say: "Place the thing you draw and sketch with in the drawer.", goal: "Pencil in Drawer"}
+- {scene: livingroom-v1, tests: look, say: "Put the sculpted figure on the coffee table.", goal: "Statue in CoffeeTable"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you pack and carry things in on the sofa.", goal: "Box in Sofa"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you text with on the ottoman.", goal: "CellPhone in Ottoman"}
+- {scene: livingroom-v1, tests: use, say: "Put something you could study from on the desk.", goal: "Book in Desk"}
+- {scene: livingroom-v1, tests: plural, say: "Put two things you can write notes with in the drawer.", goal: "2 Pencil in Drawer"}
+- {scene: livingroom-v1, tests: place, say: "Put the remote on the low table in front of the sofa.", goal: "RemoteControl in CoffeeTable"}
+- {scene: livingroom-v1, tests: place, say: "Put the credit card on the seat with arms.", goal: "CreditCard in ArmChair"}
+- {scene: livingroom-v1, tests: use, say: "Put the thing you eat dinner off on the dining table.", goal: "Plate in DiningTable"}
+- {scene: livingroom-v1, tests: negation, say: "Put the credit card, not the keys, in the box.", goal: "CreditCard in Box"}
+- {scene: livingroom-v1, tests: relative, say: "Put the thing that lights up a room with a nice smell on the dining table.", goal: "Candle in DiningTable"}
+- {scene: livingroom-v1, tests: use, say: "Put something you'd use to unlock the car on the dresser.", goal: "KeyChain in Dresser"}
+- {scene: bedroom-v1, tests: purpose, say: "Put something to write with in the drawer.", goal: "Pen in Drawer"}
+- {scene: bedroom-v1, tests: material, say: "Put the wooden thing you hit baseballs with on the bed.", goal: "BaseballBat in Bed"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing that wakes you up in the morning on the desk.", goal: "AlarmClock in Desk"}
+- {scene: bedroom-v1, tests: look, say: "Put the big orange ball on the bed.", goal: "BasketBall in Bed"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing you play tennis with on the bed.", goal: "TennisRacket in Bed"}
+- {scene: bedroom-v1, tests: look, say: "Put the shiny disc that stores music in the drawer.", goal: "CD in Drawer"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing you wear on your wrist on the dresser.", goal: "Watch in Dresser"}
+- {scene: bedroom-v1, tests: use, say: "Put something you sleep on your head on on the armchair.", goal: "Pillow in ArmChair"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing you drink hot tea from on the desk.", goal: "Mug in Desk"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing you pay for groceries with on the desk.", goal: "CreditCard in Desk"}
+- {scene: bedroom-v1, tests: similar, say: "Put the thing with graphite and an eraser on the desk.", goal: "Pencil in Desk"}
+- {scene: bedroom-v1, tests: similar, say: "Put the thing you sign your name in ink with on the dresser.", goal: "Pen in Dresser"}
+- {scene: bedroom-v1, tests: use, say: "Put the folding computer on the bed.", goal: "Laptop in Bed"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing you keep flowers in on the desk.", goal: "Vase in Desk"}
+- {scene: bedroom-v1, tests: use, say: "Put the thing you switch the television with in the box.", goal: "RemoteControl in Box"}
+- {scene: bedroom-v1, tests: use, say: "Put something you could read a novel from on the side table.", goal: "Book in SideTable"}
+- {scene: bedroom-v1, tests: place, say: "Put the alarm clock on the chest of drawers.", goal: "AlarmClock in Dresser"}
+- {scene: bedroom-v1, tests: use, say: "Put the ring that holds your house keys in the box.", goal: "KeyChain in Box"}
+- {scene: bedroom-v1, tests: purpose, say: "Put a bowl for cereal on the desk.", goal: "Bowl in Desk"}
+- {scene: bedroom-v1, tests: negation, say: "Put the pencil, not the pen, on the desk.", goal: "Pencil in Desk"}
+- {scene: bedroom-v1, tests: relative, say: "Put the phone that is on the desk on the bed.", goal: "CellPhone in Bed"}
+- {scene: bathroom-v1, tests: use, say: "Put the rubber thing you unblock a toilet with in the cabinet.", goal: "Plunger in Cabinet"}
+- {scene: bathroom-v1, tests: use, say: "Put the thing you dry your hands on in the sink.", goal: "HandTowel in SinkBasin"}
+- {scene: bathroom-v1, tests: use, say: "Put the solid bar you wash your hands with in the bathtub.", goal: "SoapBar in BathtubBasin"}
+- {scene: bathroom-v1, tests: use, say: "Put a spare roll for the toilet on the counter.", goal: "ToiletPaper in CounterTop"}
+- {scene: bathroom-v1, tests: use, say: "Put the thing that sprays cleaning liquid in the cabinet.", goal: "SprayBottle in Cabinet"}
+- {scene: bathroom-v1, tests: use, say: "Put the pump bottle of liquid soap on the counter.", goal: "SoapBottle in CounterTop"}
+- {scene: bathroom-v1, tests: use, say: "Put the rag you wipe surfaces with in the bathtub.", goal: "Cloth in BathtubBasin"}
+- {scene: bathroom-v1, tests: use, say: "Put the sponge you scrub with in the sink.", goal: "DishSponge in SinkBasin"}
+- {scene: bathroom-v1, tests: use, say: "Rinse the thing you wipe spills with in the sink and put it on the counter.", goal: "Cloth cleaned in CounterTop"}
+- {scene: bathroom-v1, tests: use, say: "Put the box of tissues on the counter.", goal: "TissueBox in CounterTop"}
+- {scene: bathroom-v1, tests: use, say: "Put the candle that smells nice on the counter.", goal: "Candle in CounterTop"}
+- {scene: bathroom-v1, tests: use, say: "Put something you'd use to clean the mirror in the drawer.", goal: "SprayBottle in Drawer"}
+- {scene: bathroom-v1, tests: similar, say: "Put the liquid soap, not the bar, in the cabinet.", goal: "SoapBottle in Cabinet"}
