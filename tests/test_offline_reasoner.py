@@ -180,22 +180,15 @@ READINGS = [
         "Pan",
         "StoveBurner",
     ),
-    # a knife named along with something it cuts: a piece is wanted
-    ("Bring a potato and a knife to the counter.", "Pick", "Potato", True, "", "CounterTop"),
     # a second state verb names where the object ends up
     ("Warm a mug and then chill it.", "Heat", "Mug", False, "", "Fridge"),
     ("Cool an egg and microwave it", "Cool", "Egg", False, "", "Microwave"),
-    # into the fridge and out again is cooling
-    ("Put the bowl in the fridge and then take it out", "Cool", "Bowl", False, "", "CounterTop"),
     # the container carries the object into the appliance
     ("Microwave an egg in a bowl", "Stack", "Egg", False, "Bowl", "Microwave"),
     ("Cool an apple slice in a bowl", "Stack", "Apple", True, "Bowl", "Fridge"),
     ("Put a chilled potato in a pot in the fridge", "Stack", "Potato", False, "Pot", "Fridge"),
     # "it" is the container moved before
     ("Carry a bowl to the desk, then put the watch in it", "Stack", "Watch", False, "Bowl", "Desk"),
-    # to box or pack a thing is to put it in a box
-    ("Box up a watch and set it on the dresser", "Stack", "Watch", False, "Box", "Dresser"),
-    ("Pack the cell phone and put it on the bed", "Stack", "CellPhone", False, "Box", "Bed"),
     # a large spoon is a ladle
     ("Put the big spoon in the sink", "Pick", "Ladle", False, "", "SinkBasin"),
     # misspelt "the" and "with"
@@ -207,9 +200,6 @@ READINGS = [
         "Bowl",
         "Shelf",
     ),
-    # a place that cannot take the object: the surface the words meant
-    ("Leave the soap bottle on the sink", "Pick", "SoapBottle", False, "", "CounterTop"),
-    ("Leave a watch on top of the cabinet", "Pick", "Watch", False, "", "Dresser"),
     # "light" before a colour is a shade, not a lamp
     ("Put the light blue vase on the shelf", "Pick", "Vase", False, "", "Shelf"),
 ]

@@ -15,7 +15,6 @@ from workbench.language.reading import DEST_ROLES, DIRECTIONAL, Reading
 
 _WITH_WORDS = ("with", "containing", "holding", "carrying")
 _CUT_VERBS = lx.words("slice cut chop dice")
-_PACK_VERBS = lx.words("pack packs packing packed boxing boxed")
 
 
 class ContainerReading(Reading):
@@ -47,7 +46,7 @@ class ContainerReading(Reading):
                 hit = self._moved_together(i) or self._put_in_it(i)
                 if hit:
                     return hit
-        return self._boxed()
+        return None
 
     def _put_in_it(self, i: int) -> tuple[Mention, Mention, str] | None:
         """ "take a plate to the table and put the keys on it": a later clause puts an object in
@@ -83,40 +82,6 @@ class ContainerReading(Reading):
                 and self._fits(o, m)
             ):
                 self.cues.append(f"'{o.phrase} {' '.join(after)}': *it* is the {m.phrase}")
-                return o, m, "strong"
-        return None
-
-    def _boxed(self) -> tuple[Mention, Mention, str] | None:
-        """ "box the remote", "pack the watch": to box or pack a thing is to put it in a box."""
-        toks = self.tokens
-        box = self.g.best("Box")
-        for j, w in enumerate(toks):
-            verb = w in _PACK_VERBS or (
-                w == "box"
-                and (j == 0 or toks[j - 1] in ("to", "and", "then", "please", ","))
-                and j + 1 < len(toks)
-                and (toks[j + 1] in lx.DETERMINERS or toks[j + 1] == "up")
-            )
-            if not verb:
-                continue
-            if any(m.type in af.MOVABLE_RECEPTACLES and m.start != j for m in self.mentions):
-                return None  # "pack the pen in the mug" names its container
-            o = next(
-                (
-                    m
-                    for m in self.mentions
-                    if m.start > j and m.prep is None and self.is_object(m) and m.type != box
-                ),
-                None,
-            )
-            if o is None:
-                return None
-            m = next(
-                (x for x in self.mentions if x.start == j),
-                Mention(phrase=w, type=box, candidates=(box,), start=j, end=j + 1),
-            )
-            if self._fits(o, m):
-                self.cues.append(f"'{w} the {o.phrase}' → put it in a box")
                 return o, m, "strong"
         return None
 

@@ -237,19 +237,6 @@ def _known_words() -> frozenset[str]:
     return frozenset(known)
 
 
-_FUNCTION_TYPOS = {
-    "whit": "with",
-    "wiht": "with",
-    "wtih": "with",
-    "iwth": "with",
-    "wih": "with",
-    "teh": "the",
-    "inot": "into",
-    "itno": "into",
-}
-"""Misspelt short words that edit distance alone would not repair (letters swapped apart)."""
-
-
 def repair(tokens: list[str], grounder: Grounder) -> tuple[list[str], dict[int, str]]:
     """Fix typos of object words and a few key words by edit distance; returns tokens and
     ``{index: original}`` for every repaired word."""
@@ -275,10 +262,6 @@ def repair(tokens: list[str], grounder: Grounder) -> tuple[list[str], dict[int, 
     out = list(tokens)
     fixed: dict[int, str] = {}
     for i, w in enumerate(tokens):
-        if w in _FUNCTION_TYPOS and w not in grounder.words:
-            out[i] = _FUNCTION_TYPOS[w]
-            fixed[i] = w
-            continue
         if w == "," or len(w) < 4 or not w.isalpha() or w in known or singular(w) in known:
             continue
         limit = 2 if len(w) >= 8 else 1
@@ -464,13 +447,6 @@ def _context(tokens: list[str], start: int, previous: list[Mention]) -> _Ctx:
         hit = _prep_ending_at(tokens, j)
         if hit:
             phrase, _k = hit
-            if (
-                phrase == "from"
-                and j > 0
-                and tokens[j - 1] in ("first", "second", "third", "fourth", "one", "two")
-            ):
-                j -= 2
-                continue
             if phrase != "of":
                 ctx.role, ctx.word = lx.PREPOSITIONS[phrase], phrase
                 return ctx

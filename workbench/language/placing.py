@@ -22,8 +22,6 @@ class PlacingReading(StateReading, TaskReading):
 
     def _placed(self, ttype: str, target: Mention | None, slicing: bool) -> TaskAnalysis:
         dest = self.destination(ttype, target)
-        if dest is not None and self.taken_out and dest.type == self.g.best("Fridge"):
-            dest = None  # taken out of the fridge again: it ends elsewhere
         if dest is not None:
             parent = dest.type
         elif self.then_state:
@@ -34,8 +32,6 @@ class PlacingReading(StateReading, TaskReading):
             self.cues.append(why)
         t_type = self.ground_target(target, ttype, parent)
         sliced = bool(target and t_type in af.SLICEABLE and (slicing or target.sliced))
-        if t_type:
-            parent = self.taking_place(parent, f"{t_type}Sliced" if sliced else t_type)
         if sliced and ttype == "Pick":
             self.cues.append(f"a slice of {t_type} is wanted → slice it first")
         return self._analysis(
@@ -146,7 +142,6 @@ class PlacingReading(StateReading, TaskReading):
             parent, why = self.fallback_destination(m.type)
             self.cues.append(why)
         o_type = self.carried or o.type
-        parent = self.taking_place(parent, self.container or m.type)
         sliced = o_type in af.SLICEABLE and (slicing or o.sliced)
         return self._analysis(
             task_type="Stack",

@@ -51,17 +51,6 @@ _WHERE_IT_IS = lx.words(
 in the fridge")."""
 
 
-_SURFACE_FOR = {
-    "SinkBasin": ("CounterTop",),
-    "BathtubBasin": ("CounterTop",),
-    "Shelf": ("CounterTop",),
-    "StoveBurner": ("CounterTop",),
-    "Cabinet": ("Dresser", "CounterTop"),
-    "Drawer": ("Dresser", "CounterTop"),
-}
-"""Surfaces that a place's name also covers (the counter around a sink, the top of a cabinet)."""
-
-
 @dataclass
 class Clause:
     """A stretch of the instruction with one verb."""
@@ -105,7 +94,7 @@ class Reading:
 
     def _is_verb_at(self, j: int) -> bool:
         w = self.tokens[j]
-        if j in self.in_mention and w not in ("microwave", "slice", "box"):
+        if j in self.in_mention and w not in ("microwave", "slice"):
             return False
         return (
             w in lx.TAKE_VERBS
@@ -161,14 +150,8 @@ class Reading:
         return [m for m in self.mentions if set(m.candidates) & set(af.LAMPS)]
 
     def slicing(self) -> bool:
-        """A slice is wanted: slice words, or a knife that goes along with something a knife
-        cuts ("put the tomato and a knife on the table": the knife is there to cut it)."""
-        if any(m.sliced for m in self.mentions) or self.has_word(lx.SLICE_WORDS):
-            return True
-        carried = [m for m in self.mentions if m.prep in (None, "with")]
-        return any(m.type in af.KNIVES for m in carried) and any(
-            m.type in af.SLICEABLE for m in carried
-        )
+        """A slice is wanted: a slice word ("slice", "cut", "a piece of") says so."""
+        return any(m.sliced for m in self.mentions) or bool(self.has_word(lx.SLICE_WORDS))
 
     def is_object(self, m: Mention) -> bool:
         return m.is_pickupable and not (set(m.candidates) & set(af.LAMPS))
@@ -348,18 +331,6 @@ class Reading:
                 return m.type
             return ""
         return ""
-
-    def taking_place(self, place: str, obj: str) -> str:
-        """``place``, or when it cannot take ``obj`` the surface the words most likely meant: a
-        bottle "on the sink" stands on the counter around it, a pan "on the shelf" or "on the
-        stove" that cannot hold it is on the counter, a card "on the cabinet" on the dresser."""
-        if place not in af.ACCEPTS or af.accepts(place, obj):
-            return place
-        for alt in _SURFACE_FOR.get(place, ()):
-            if self.g.has(alt) and af.accepts(alt, obj):
-                self.cues.append(f"the {place} cannot take the {obj} → the {alt}")
-                return alt
-        return place
 
     def fallback_destination(self, target_type: str) -> tuple[str, str]:
         """A place when none is named, with the reason: under the sink is the cabinet, thrown

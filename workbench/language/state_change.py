@@ -1,8 +1,8 @@
 """Heat, Cool and Clean cues: which state change an instruction asks for, and its setting.
 
 The state change is read from its earliest cue (a state word, a toggled appliance, a place the
-object passes through); the same reading notes a second change named later and an object taken
-out of the fridge again, which decide where the object ends up in :mod:`.placing`.
+object passes through); the same reading notes a second change named later, which decides where
+the object ends up in :mod:`.placing`.
 """
 
 from __future__ import annotations
@@ -39,10 +39,6 @@ class StateReading(ContainerReading):
             (m.start, typ, f"it goes into the {m.phrase} and then on elsewhere → {typ.lower()}")
             for typ, m in self.intermediates()
         ]
-        out = self._taken_out_of_fridge()
-        if out is not None:
-            found.append((out.start, "Cool", f"it goes into the {out.phrase} and out again → cool"))
-            self.taken_out = True
         if not found:
             return None
         found.sort()
@@ -53,8 +49,6 @@ class StateReading(ContainerReading):
     then_state = ""
     """A second state change named by a later verb ("chill the tomato and heat it"): its
     appliance is where the object goes when no place is named."""
-    taken_out = False
-    """The object is put in the fridge and taken out again ("... in the fridge and take it out")."""
 
     def _later_state_verb(self, first: str) -> str:
         for c in self.clauses:
@@ -64,19 +58,6 @@ class StateReading(ContainerReading):
                 if (c.verb in words or (typ == "Heat" and c.verb == "microwave")) and typ != first:
                     return typ
         return ""
-
-    def _taken_out_of_fridge(self) -> Mention | None:
-        """ "put the pan in the fridge and take it out": the fridge is visited, not the goal."""
-        fridge = self.g.best("Fridge")
-        for m in self.mentions:
-            c = self.clause(m)
-            if m.type != fridge or m.prep not in DEST_ROLES or c.kind != "put":
-                continue
-            for k in self.clauses[c.index + 1 :]:
-                words = self.tokens[k.start : k.end]
-                if k.kind == "take" and "out" in words or (k.verb == "remove" and "it" in words):
-                    return m
-        return None
 
     def _state_in_container(self, state: str) -> tuple[Mention, Mention, str] | None:
         """ "microwave a potato in a bowl", "chill a slice of tomato in a bowl": the container
