@@ -86,6 +86,32 @@ def test_plan_then_run_succeeds(app: WorkbenchApp) -> None:
     assert session is not None and (session / "session.json").is_file()
 
 
+def test_the_goal_read_is_shown_before_run_and_an_edit_judges_the_episode(
+    app: WorkbenchApp,
+) -> None:
+    panel = app.run_panel
+    plan(app, "Put the thing you use to flip pancakes in a drawer.")
+    wait_for(lambda: panel.goal_field.value == "Spatula in Drawer", what="the goal shown")
+    assert "goal from the planner" in panel.goal_note.content
+    # the person disagrees: the spatula belongs in the sink; Run confirms their goal
+    panel.goal_field.value = "Spatula in SinkBasin"
+    click(panel.run_button)
+    wait_for(lambda: status(app) in ("succeeded", "failed", "not confirmed"), what="the end")
+    app.wait_idle()
+    assert status(app) == "failed", panel.detail.content
+    assert "goal from the user" in panel.goal_note.content
+    events = [e for e in load_export(app.live.session_dir / "session.json").events]
+    assert [e.source for e in events if e.kind == "goal"] == ["planner", "user"]
+    end = next(e for e in events if e.kind == "episode_finished")
+    assert (end.success, end.goal_source) == (False, "user")
+    # a malformed goal is refused with the grammar, and nothing runs
+    plan(app, "Put the thing you use to flip pancakes in a drawer.")
+    panel.goal_field.value = "Spatula sparkling"
+    click(panel.run_button)
+    assert any("bad goal condition" in body for _, body, _ in app.notices)
+    assert status(app) == "ready"
+
+
 def test_empty_instruction_is_a_notice_and_nothing_changes(app: WorkbenchApp) -> None:
     app.run_panel.instruction.value = "   "
     click(app.run_panel.plan_button)

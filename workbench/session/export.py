@@ -97,6 +97,8 @@ def summarize(events: list[Event]) -> dict[str, Any]:
     if end is not None:
         out.update(
             success=end.success,
+            goal_source=end.goal_source or None,
+            unconfirmed=end.unconfirmed or None,
             plan_completed=end.plan_completed,
             replans=end.replans,
             redos=end.redos,
@@ -250,7 +252,7 @@ def render_transcript(export: SessionExport) -> str:
     lines.append("")
     s = export.summary
     if "success" in s:
-        verdict = "succeeded" if s["success"] else "failed"
+        verdict = {True: "succeeded", False: "failed"}.get(s["success"], "not confirmed")
         lines += [
             f"**Result:** {verdict} — {s.get('stop_reason', '')}; "
             f"{s.get('steps', 0)} steps, {s.get('replans', 0)} re-plans, {s.get('redos', 0)} redos, "
@@ -344,7 +346,10 @@ def render_transcript(export: SessionExport) -> str:
             lines += [f"> {e.level}: {_md(e.message)}", ""]
         elif isinstance(e, EpisodeFinished):
             lines += ["", "## Outcome", ""]
-            lines.append(f"{'Succeeded' if e.success else 'Failed'}: {_md(e.stop_reason)}.")
+            verdict = {True: "Succeeded", False: "Failed"}.get(e.success, "Not confirmed")
+            lines.append(f"{verdict}: {_md(e.stop_reason)}.")
+            if e.unconfirmed:
+                lines.append(f"{_md(e.unconfirmed)}.")
             lines.append("")
             if e.goal and e.goal.conditions:
                 lines += ["| goal condition | holds |", "|---|---|"]

@@ -53,6 +53,7 @@ from workbench.session.live_driver import EpisodeDriver
 from workbench.session.live_fanout import Fanout, Subscriber
 from workbench.session.live_items import (
     BUSY,
+    ENDED,
     MAX_SPEED,
     MIN_SPEED,
     CommandRefused,
@@ -257,12 +258,27 @@ class LiveSession:
     def _unplanned(self, instruction: str) -> bool:
         """Whether Run with ``instruction`` typed must plan it first: nothing is planned, the
         episode is over, or a plan is ready for another instruction."""
-        if self.status in (Status.IDLE, Status.SUCCEEDED, Status.FAILED):
+        if self.status == Status.IDLE or self.status in ENDED:
             return bool(instruction.strip())
         planned = self.episode.instruction if self.episode else ""
         return self.status == Status.READY and " ".join(instruction.split()) != " ".join(
             planned.split()
         )
+
+    def set_goal(self, text: str) -> None:
+        """Judge the open episode by the goal the person typed (``""`` removes the goal).
+
+        ``text`` is in the grammar of ``run --goal`` (:func:`workbench.session.goals.parse_goal`);
+        a malformed one is refused with the reason.
+        """
+        from workbench.session.goals import parse_goal
+
+        text = text if isinstance(text, str) else ""
+        try:
+            goal = parse_goal(text) if text.strip() else None
+        except ConfigError as e:
+            raise CommandRefused(str(e)) from None
+        self._controls.put("goal", goal)
 
     def pause(self) -> None:
         """Stop after the current subgoal; an LLM call in flight is cancelled."""
@@ -346,6 +362,7 @@ class LiveSession:
 
 __all__ = [
     "BUSY",
+    "ENDED",
     "MAX_SPEED",
     "MIN_SPEED",
     "CommandRefused",

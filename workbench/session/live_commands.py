@@ -21,6 +21,7 @@ from workbench.session.live_items import (
     BASE_MOTION_INTERVAL_S,
     BASE_STEP_DELAY_S,
     BUSY,
+    ENDED,
     MAX_SPEED,
     MIN_SPEED,
     CommandRefused,
@@ -145,7 +146,7 @@ def check_can_execute(status: Status, plan_pending: bool, what: str) -> None:
     """Step or Run: there must be a planned, unfinished episode and nothing running."""
     if status in BUSY or plan_pending:
         raise CommandRefused(f"already {status.value}: press Pause first")
-    if status in (Status.SUCCEEDED, Status.FAILED):
+    if status in ENDED:
         raise CommandRefused(f"the episode has {status.value}: type an instruction and press Plan")
     if status == Status.IDLE:
         raise CommandRefused(f"nothing to {what.lower()} yet: type an instruction and press Plan")

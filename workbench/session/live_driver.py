@@ -28,7 +28,13 @@ from workbench.core.errors import (
 from workbench.core.events import Notice
 from workbench.session.live_commands import AFTER_PLAN, Command, Controls
 from workbench.session.live_fanout import Fanout
-from workbench.session.live_items import BUSY, EpisodeOpened, LiveConfig, Status
+from workbench.session.live_items import (
+    BUSY,
+    EpisodeOpened,
+    LiveConfig,
+    Status,
+    verdict_status,
+)
 from workbench.session.live_world import WorldFactory, WorldHost
 from workbench.session.runner import EpisodeConfig, EpisodeRunner, ModelConfig
 
@@ -214,6 +220,7 @@ class EpisodeDriver:
             instruction=instruction,
             task_id=task.id if task is not None else None,
             goal=task.goal if task is not None else None,
+            goal_source="alfred" if task is not None else None,
             variant=planner or cfg.variant,
             model=self.host.model_config,
             inject=list(self._pending_injections),
@@ -291,10 +298,7 @@ class EpisodeDriver:
             return False
         if runner.result is not None:
             self._notice("the episode is over: type an instruction and press Plan")
-            ok = bool(runner.result.get("success"))
-            self._set_status(
-                Status.SUCCEEDED if ok else Status.FAILED, runner.result["stop_reason"]
-            )
+            self._set_status(verdict_status(runner.result), _verdict_detail(runner.result))
             return False
         return True
 
@@ -317,9 +321,7 @@ class EpisodeDriver:
         if not more:
             self._mode = "idle"
             result = self._finish_episode()
-            ok = bool(result and result["success"])
-            reason = result["stop_reason"] if result else "finished"
-            self._set_status(Status.SUCCEEDED if ok else Status.FAILED, reason)
+            self._set_status(verdict_status(result), _verdict_detail(result))
             return
         st = runner.loop.state if runner.loop else None
         total = len(st.plan.subgoals) if st and st.plan else 0
@@ -348,6 +350,16 @@ class EpisodeDriver:
             self.host.world.reset(self.host.seed)
             self.host.show(reset=True)
         self._set_status(Status.IDLE, "reset")
+
+    def _on_goal(self, cmd: Command) -> None:
+        runner = self._runner
+        if runner is None or runner.result is not None:
+            self._notice("no open episode to set a goal for: press Plan first")
+            return
+        try:
+            runner.set_goal(cmd.arg)
+        except WorkbenchError as e:
+            self._notice(str(e))
 
     def _on_inject(self, cmd: Command) -> None:
         runner = self._runner
@@ -381,3 +393,11 @@ class EpisodeDriver:
                 f"backend {cfg.provider}{'/' + cfg.model if cfg.model else ''}: used from the next Plan",
                 "info",
             )
+
+
+def _verdict_detail(result: dict | None) -> str:
+    """The stop reason, and why success is not claimed when it is not."""
+    if not result:
+        return "finished"
+    reason = result["stop_reason"]
+    return f"{reason}; {result['unconfirmed']}" if result.get("unconfirmed") else reason

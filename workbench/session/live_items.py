@@ -40,6 +40,20 @@ class Status(StrEnum):
     REPLANNING = "re-planning"
     SUCCEEDED = "succeeded"
     FAILED = "failed"
+    UNCONFIRMED = "not confirmed"
+    """The plan completed, but its goal was a doubtful reading: success is not claimed."""
+
+
+ENDED = frozenset({Status.SUCCEEDED, Status.FAILED, Status.UNCONFIRMED})
+"""States of an episode that is over."""
+
+
+def verdict_status(result: dict | None) -> Status:
+    """The status an episode's result ends in (``success`` true, false or null)."""
+    success = result.get("success") if result else False
+    if success is None:
+        return Status.UNCONFIRMED
+    return Status.SUCCEEDED if success else Status.FAILED
 
 
 BUSY = frozenset({Status.PLANNING, Status.RUNNING, Status.REPLANNING})

@@ -362,6 +362,20 @@ class EpisodeRunner:
         )
         self.loop = PLANNERS.build(cfg.variant, context)
 
+    def set_goal(self, goal: Goal | None) -> None:
+        """Judge the episode by the goal the person gave (``None``: they removed the goal).
+
+        Raises:
+            ConfigError: a condition names a type the scene does not have.
+        """
+        self.start()
+        if goal is not None:
+            goal = check_goal(goal, self.vocab.object_types)
+        self.goal, self.goal_source = goal, "user"
+        self.goal_doubt = "" if goal is not None else "the goal was removed"
+        if goal is not None:
+            self.log.emit(GoalSet(goal=goal.model_dump(), source="user"))
+
     def plan(self) -> None:
         self.start()
         assert self.loop is not None

@@ -28,7 +28,7 @@ from typing import Any
 
 import viser
 
-from workbench.session.live import LiveSession, Status, failure_kinds, scene_ids
+from workbench.session.live import ENDED, LiveSession, Status, failure_kinds, scene_ids
 from workbench.ui.access import Access, guarded_server
 from workbench.ui.camera import CameraPanel, load_frame
 from workbench.ui.controls import ControlGuard
@@ -229,7 +229,7 @@ class WorkbenchApp:
         self.counts[kind] += 1
         if kind == "status":
             self.run_panel.show_status(it.status, it.detail)
-            if it.status in (Status.SUCCEEDED, Status.FAILED, Status.IDLE):
+            if it.status in ENDED or it.status == Status.IDLE:
                 self.sessions.refresh()
             return
         if kind == "scene":

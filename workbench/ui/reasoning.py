@@ -477,11 +477,15 @@ class ReasoningPanel:
         )
 
     def _on_episode_finished(self, e: Any) -> None:
-        verdict = "✅ **succeeded**" if e.success else "❌ **failed**"
+        verdict = {True: "✅ **succeeded**", False: "❌ **failed**"}.get(
+            e.success, "❔ **not confirmed**"
+        )
         goal = f", goal conditions {e.goal.satisfied}/{e.goal.total}" if e.goal else ""
         self._result = (
             f"**Result:** {verdict} — {escape(e.stop_reason)}; {e.steps} steps, {e.replans} re-plans, "
             f"{e.redos} redos, {e.llm_calls} LLM calls{goal}"
+            + (f" ({escape(e.goal_source)} goal)" if e.goal_source else "")
+            + (f"  \n{escape(e.unconfirmed)}" if e.unconfirmed else "")
         )
         self._render_header()
 

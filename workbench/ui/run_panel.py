@@ -10,6 +10,11 @@ and every ``--endpoint NAME=URL``); only ``serve --allow-browser-endpoints`` mak
 With ``serve --alfred FILE`` it also holds the ALFRED picker (:mod:`workbench.ui.alfred_picker`),
 and after an episode with a goal it lists the goal's conditions, each met or not.
 
+After Plan, the Goal field shows the goal the episode will be judged by, as conditions in the
+grammar of ``run --goal`` ("Knife in SinkBasin"), with its source and, for the planner's own
+reading, any doubt about it. The person may edit or clear it; Step or Run then confirms it (the
+goal becomes theirs, source ``user``).
+
 Its callbacks only turn a click into a :class:`~workbench.session.live.LiveSession` command; a
 refused command becomes a notification for the person who clicked.
 """
@@ -23,6 +28,8 @@ from urllib.parse import urlsplit
 
 from workbench.core.errors import WorkbenchError
 from workbench.core.redact import redact_url
+from workbench.core.types import Goal
+from workbench.session.goals import describe_goal
 from workbench.session.live import (
     BUSY,
     MAX_SPEED,
@@ -101,6 +108,15 @@ class RunPanel:
         self.instruction = gui.add_text(
             "Instruction", DEFAULT_INSTRUCTION, hint="what the robot should do, in plain English"
         )
+        self.goal_field = gui.add_text(
+            "Goal",
+            "",
+            hint="the goal the episode is judged by, shown after Plan; edit or clear it, and "
+            "Step or Run confirms it ('Knife in SinkBasin; Mug heated')",
+        )
+        self.goal_note = gui.add_markdown("", visible=False)
+        self._goal_shown = ""
+        """The Goal field's text as last shown (an edit differs from it)."""
         self.plan_button = gui.add_button("Plan", hint="self-questioning, then a subgoal plan")
         self.step_button = gui.add_button("Step", hint="execute the next subgoal")
         self.run_button = gui.add_button("Run", hint="execute subgoals until the end")
@@ -136,10 +152,13 @@ class RunPanel:
         self.planner.on_update(lambda _: self._show_planner_note())
         self.scene.on_update(self._on_scene)
         self.plan_button.on_click(self._on_plan)
-        self.step_button.on_click(lambda e: self._command(e, self.live.step))
+        self.step_button.on_click(lambda e: self._command(e, self._confirmed(self.live.step)))
         self.run_button.on_click(
             lambda e: self._command(
-                e, lambda: self.live.run(self.instruction.value, model=self.model_config())
+                e,
+                self._confirmed(
+                    lambda: self.live.run(self.instruction.value, model=self.model_config())
+                ),
             )
         )
         self.pause_button.on_click(lambda e: self._command(e, self.live.pause))
@@ -158,6 +177,18 @@ class RunPanel:
             fn()
         except WorkbenchError as err:
             self.notify(getattr(event, "client", None), "Not now", str(err), "warning")
+
+    def _confirmed(self, fn: Callable[[], None]) -> Callable[[], None]:
+        """``fn``, after handing an edited Goal field to the episode."""
+
+        def go() -> None:
+            typed = self.goal_field.value
+            if " ".join(typed.split()) != " ".join(self._goal_shown.split()):
+                self.live.set_goal(typed)
+                self._goal_shown = typed
+            fn()
+
+        return go
 
     def model_config(self) -> ModelConfig:
         """The backend the fields describe (the key is never part of it)."""
@@ -240,6 +271,9 @@ class RunPanel:
             self.progress.value = min(100.0, 100.0 * (e.index + 1) / self._steps_total)
         elif e.kind == "episode":
             self.goal.visible = False
+            self._show_goal("", "")
+        elif e.kind == "goal":
+            self._show_goal(describe_goal(Goal.model_validate(e.goal)), e.source, e.doubt)
         elif e.kind == "episode_finished" and e.goal is not None:
             self.goal.content = goal_lines(e.goal.conditions)
             self.goal.visible = True
@@ -252,6 +286,15 @@ class RunPanel:
             if e.failures and tuple(self.failure.options) != tuple(e.failures):
                 self.failure.options = list(e.failures)
                 self.failure.value = e.failures[0]
+
+    def _show_goal(self, text: str, source: str, doubt: str = "") -> None:
+        self._goal_shown = text
+        self.goal_field.value = text
+        note = f"goal from the {source}" if source else ""
+        if doubt:
+            note += f": not confirmed ({doubt}); edit it to judge by your own goal"
+        self.goal_note.content = f"<sub>{escape(note)}</sub>" if note else ""
+        self.goal_note.visible = bool(note)
 
 
 def goal_lines(conditions: list[tuple[str, bool]]) -> str:

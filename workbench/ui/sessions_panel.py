@@ -125,7 +125,8 @@ _DESCRIBE: dict[str, Callable[[Any], str]] = {
     ),
     "notice": lambda e: f"{escape(e.level)}: {escape(e.message)}",
     "episode_finished": lambda e: (
-        f"{'✅ succeeded' if e.success else '❌ failed'}: {escape(e.stop_reason)}"
+        f"{ {True: '✅ succeeded', False: '❌ failed'}.get(e.success, '❔ not confirmed') }: "
+        f"{escape(e.stop_reason)}"
     ),
 }
 """One formatter per persisted event kind."""
