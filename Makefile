@@ -13,8 +13,8 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[dev,ray,meaning]'
 	touch $(STAMP)
 
-# The tests also exercise the llm-planner's sentence-embedding retriever (the same CPU torch and
-# MiniLM as the offline reasoner's reading by meaning).
+# The tests also exercise the llm-planner's sentence-embedding retriever (MiniLM through
+# sentence-transformers and a CPU torch; the offline reasoner itself runs it on onnxruntime).
 $(TEST_STAMP): $(STAMP)
 	$(BIN)/python -m pip install -q -e '.[dev,ray,meaning,fewshot]'
 	touch $(TEST_STAMP)

@@ -105,6 +105,35 @@ def test_unreachable_goal_exits_1(tmp_path) -> None:
     assert (tmp_path / "s" / "transcript.md").is_file()
 
 
+def test_run_goal_judges_by_the_persons_goal_and_bad_goals_are_one_line(tmp_path) -> None:
+    p = wb(
+        "run",
+        "--scene",
+        "bedroom-v1",
+        "--instruction",
+        "Put something to write with in the drawer.",
+        "--goal",
+        "pen in drawer",
+        "--json",
+        "--out",
+        str(tmp_path / "s"),
+    )
+    assert p.returncode == 0, p.stderr[-2000:]
+    out = json.loads(p.stdout)
+    assert (out["success"], out["goal_source"]) == (True, "user")
+    assert out["goal"]["conditions"] == [{"object": "Pen", "parent": "Drawer"}]
+    assert "Q1: What is 'something to write with'?" in p.stderr
+    for bad, says in (
+        ("Pen in", "bad goal condition 'Pen in'"),
+        ("Plunger in Drawer", "this scene has no Plunger"),
+    ):
+        p = wb("run", "--scene", "bedroom-v1", "--instruction", "Tidy up", "--goal", bad)
+        assert p.returncode == 2, (bad, p.stderr)
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and says in lines[0], p.stderr
+        assert "Traceback" not in p.stderr
+
+
 def test_scenes_and_prompts() -> None:
     p = wb("scenes", "--json")
     assert p.returncode == 0, p.stderr

@@ -97,9 +97,7 @@ class TfidfEmbedder:
 
 def make_embedder(kind: str, corpus: Sequence[str]) -> Embedder:
     if kind == "minilm":
-        from workbench.language.embedding import shared_embedder
-
-        return shared_embedder() or MiniLMEmbedder()
+        return MiniLMEmbedder()
     if kind == "tfidf":
         return TfidfEmbedder(corpus)
     raise ConfigError(f"unknown retriever {kind!r} (known: {', '.join(RETRIEVERS)})")

@@ -273,11 +273,12 @@ class EpisodeRunner:
         directory = (
             Path(session_dir) if session_dir else (sessions_root or default_sessions_root()) / sid
         )
-        self.log = SessionLog(directory, sid)
         self.vocab = world.vocabulary()
         if config.goal is not None and config.goal_source == "user":
+            # before the session folder exists: a refused goal leaves nothing behind
             checked = check_goal(config.goal, self.vocab.object_types)
             self.config = config = config.model_copy(update={"goal": checked})
+        self.log = SessionLog(directory, sid)
         self.loop: Planner | None = None
         """The episode's planner (built by :meth:`start`)."""
         self.goal: Goal | None = None
