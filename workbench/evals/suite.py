@@ -179,6 +179,7 @@ def _run_episode(env: dict[str, Any], task: Task, cfg: SuiteEvalConfig) -> dict[
         instruction=task.instruction,
         task_id=task.id,
         goal=task.goal,
+        goal_source="alfred" if task.layout is not None else "task",
         variant=cfg.variant,
         inject_rate=cfg.inject_rate,
         prompts_dir=cfg.prompts_dir,
