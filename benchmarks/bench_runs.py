@@ -18,9 +18,9 @@ import time
 from pathlib import Path
 
 from workbench.evals.alfred_loop import alfred_tasks, sample
-from workbench.evals.runs import RunFolder, list_runs
 from workbench.evals.suite import SuiteEvalConfig, run_task
 from workbench.session.alfred_records import load_records
+from workbench.session.runs import RunFolder, list_runs
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
 

@@ -140,7 +140,7 @@ def test_a_picked_record_loads_its_room_fills_the_instruction_and_its_goal_is_sc
     started = next(e for e in events if e.kind == "session_started")
     assert started.config["seed"] == task.seed and started.config["task_id"] == record.id
     goal = next(e for e in events if e.kind == "goal")
-    assert goal.source == "task" and goal.goal["parent_target"] == "CoffeeTable"
+    assert goal.source == "alfred" and goal.goal["parent_target"] == "CoffeeTable"
     # The planner is given the instruction and the world's vocabulary, nothing of the record.
     asked = json.dumps([e.inputs for e in events if e.kind == "llm_request"])
     for hidden in (record.id, "pddl", "scene_objects", "trial_T", "living_room"):

@@ -10,21 +10,13 @@ from pathlib import Path
 
 import pytest
 import yaml
+from cli_support import wb as run_cli
 
 CHILLED = "Put a chilled apple slice on the dining table"
 
 
 def wb(*args: str, timeout: float = 120, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
-    env.pop("WORKBENCH_SESSIONS_DIR", None)
-    return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-        cwd=cwd,
-    )
+    return run_cli(*args, timeout=timeout, cwd=cwd, keep_sessions_dir=False)
 
 
 def test_run_json_succeeds(tmp_path) -> None:

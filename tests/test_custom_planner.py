@@ -6,15 +6,13 @@ what is not a planner is one line and exit 2."""
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import subprocess
-import sys
 import textwrap
 from pathlib import Path
 
 import pytest
 import viser
+from cli_support import wb as run_cli
 
 from workbench.core.errors import ConfigError
 from workbench.planner.api import PLANNERS, LoopState, Planner, PlannerRegistry
@@ -29,19 +27,7 @@ SORT = "Put the red block in the red box and the blue block in the blue box, the
 
 
 def wb(*args: str, env_path: Path | None = None, cwd: Path = ROOT, timeout: float = 180):
-    env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
-    if env_path is not None:
-        env["PYTHONPATH"] = os.pathsep.join(
-            p for p in (str(env_path), env.get("PYTHONPATH", "")) if p
-        )
-    return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-        cwd=cwd,
-    )
+    return run_cli(*args, python_path=env_path, cwd=cwd, timeout=timeout)
 
 
 @pytest.fixture

@@ -4,12 +4,11 @@ executors, the regression gate, comparison, and the llm-planner's example retrie
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+from cli_support import wb as run_cli
 
 from workbench.core.errors import ConfigError
 from workbench.evals.fewshot import (
@@ -35,15 +34,7 @@ needs_data = pytest.mark.skipif(
 
 
 def wb(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    env = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
-    return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env=env,
-        cwd=ROOT,
-    )
+    return run_cli(*args, timeout=timeout, cwd=ROOT)
 
 
 def _stable(report: dict) -> dict:

@@ -9,10 +9,7 @@ the offline reasoner and against the loopback OpenAI-wire server of ``tests/open
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import subprocess
-import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -20,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from cli_support import wb as run_cli
 from openai_server import (
     Behaviour,
     Handler,
@@ -58,15 +56,7 @@ USAGE = {"prompt_tokens": 400, "completion_tokens": 60, "total_tokens": 460}
 
 
 def wb(*args: str, env: dict[str, str] | None = None, timeout: float = 180) -> Any:
-    base = {k: v for k, v in os.environ.items() if k not in ("WORKBENCH_API_KEY", "OPENAI_API_KEY")}
-    return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *args],
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        env={**base, **(env or {})},
-        cwd=REPO,
-    )
+    return run_cli(*args, env=env, timeout=timeout, cwd=REPO)
 
 
 def lines(stderr: str) -> list[str]:

@@ -12,22 +12,22 @@ import time
 from pathlib import Path
 
 import pytest
+from cli_support import wb as run_cli
 
-from workbench.evals.categories import CATEGORIES, category, category_counts
-from workbench.evals.compare import compare_runs, mcnemar_exact
-from workbench.evals.runs import RunFolder, list_runs
+from workbench.session.categories import CATEGORIES, category, category_counts
+from workbench.session.compare import compare_runs, mcnemar_exact
+from workbench.session.runs import RunFolder, list_runs
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def wb(*args: str, cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "workbench.cli", *args],
+    return run_cli(
+        *args,
         cwd=cwd,
-        capture_output=True,
-        text=True,
         timeout=timeout,
-        env={**os.environ, "PYTHONPATH": str(ROOT), "WORKBENCH_RUNS_DIR": str(cwd / "runs")},
+        python_path=ROOT,
+        env={"WORKBENCH_RUNS_DIR": str(cwd / "runs")},
     )
 
 

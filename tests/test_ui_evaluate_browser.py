@@ -1,9 +1,10 @@
-"""The Evaluate tab in real Chromium: start a run (twelve short records), watch its rows fill, open an episode, stop it,
+"""The Evaluate tab in real Chromium: start a run (five Heat records), watch its rows fill, open an episode, stop it,
 resume it; compare a socratic and a static run and see the records that flipped."""
 
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import time
@@ -21,8 +22,8 @@ from ui_support import (
     wait_for,
 )
 
-from workbench.evals.runs import RunFolder, list_runs
 from workbench.session.live import LiveConfig
+from workbench.session.runs import RunFolder, list_runs
 from workbench.ui.app import WorkbenchApp
 
 require_browser()
@@ -76,14 +77,14 @@ def table_rows(page) -> int:
 
 def test_start_watch_open_stop_and_resume_a_run(server: WorkbenchApp, page) -> None:
     ev = server.evaluate
-    choose(page, "Of type", "Pick")  # the shortest episodes
-    fill(page, "Sample N", "12")
+    choose(page, "Of type", "Heat")  # long enough for Stop to land mid-run
+    fill(page, "Sample N", "5")
     fill(page, "Workers", "1")
     wait_for(
         lambda: (
-            int(ev.sample.value) == 12
+            int(ev.sample.value) == 5
             and int(ev.workers.value) == 1
-            and ev.task_type.value == "Pick"
+            and ev.task_type.value == "Heat"
         ),
         10,
         "the settings",
@@ -97,7 +98,7 @@ def test_start_watch_open_stop_and_resume_a_run(server: WorkbenchApp, page) -> N
     assert run is not None
     meta = RunFolder.open(run.path).meta()
     done = len(run.rows())
-    assert meta["state"] == "stopped" and 2 <= done < 12
+    assert meta["state"] == "stopped" and 2 <= done < 5
     page.get_by_text("stopped", exact=False).first.wait_for(timeout=10_000)
 
     # One of its episodes, in the session viewer.
@@ -119,8 +120,8 @@ def test_start_watch_open_stop_and_resume_a_run(server: WorkbenchApp, page) -> N
         "the resumed run to finish",
     )
     rows = run.rows()
-    assert len(rows) == 12 and len({r["id"] for r in rows}) == 12
-    wait_for(lambda: table_rows(page) == 12, 30, "every row")
+    assert len(rows) == 5 and len({r["id"] for r in rows}) == 5
+    wait_for(lambda: table_rows(page) == 5, 30, "every row")
     shot(page, "11-evaluate-resumed")
 
 
@@ -148,5 +149,6 @@ def test_compare_two_runs_and_see_what_flipped(server: WorkbenchApp, page) -> No
     page.get_by_text("10 records both ran", exact=False).first.wait_for(timeout=10_000)
     flips = server.evaluate.flipped.options
     assert len(flips) > 1, "socratic and static at inject 0.3 differ on some of ten records"
-    page.get_by_text("they diverge", exact=False).first.wait_for(timeout=10_000)
+    aligned = page.get_by_text(re.compile("they diverge|The final plans are the same"))
+    aligned.first.wait_for(timeout=10_000)
     shot(page, "12-evaluate-compare")

@@ -1,6 +1,6 @@
 """``workbench eval plans | suite | alfred | compare`` and ``workbench runs``.
 
-``eval suite`` and ``eval alfred`` each write a run folder (:mod:`workbench.evals.runs`):
+``eval suite`` and ``eval alfred`` each write a run folder (:mod:`workbench.session.runs`):
 ``--run DIR`` names it, ``--resume DIR`` finishes an interrupted one.
 """
 
@@ -105,7 +105,7 @@ def _run(args: argparse.Namespace, spec: dict[str, Any], suite: str, tasks: list
     from dataclasses import asdict
 
     from workbench.evals.fewshot import FewShotConfig, check_fewshot, needs_examples
-    from workbench.evals.runs import RunFolder, default_runs_root, new_run_id
+    from workbench.session.runs import RunFolder, default_runs_root, new_run_id
 
     cfg = _closed_loop_config(args, suite)
     if needs_examples(cfg.variant):
@@ -151,6 +151,7 @@ def _evaluate_into(
     import time
 
     from workbench.evals.alfred_loop import alfred_report
+    from workbench.evals.report import write_report
     from workbench.evals.suite import build_suite_report, run_rows
 
     order = {tid: i for i, tid in enumerate(run.meta().get("task_ids") or [])}
@@ -168,6 +169,7 @@ def _evaluate_into(
     build = alfred_report if kind == "alfred" else build_suite_report
     report = build(rows, cfg, wall, planned=len(order))
     report["run"] = str(run.path)
+    write_report(report, run.path)
     run.finish(report, state=state)
     run.update(wall_s=round(wall, 2))
     _emit(report, args)
@@ -177,8 +179,8 @@ def _evaluate_into(
 def _resume(args: argparse.Namespace) -> int:
     """Finish the run at ``--resume DIR`` with its own settings: only what it has not run."""
     from workbench.evals.fewshot import FewShotConfig
-    from workbench.evals.runs import RunFolder
     from workbench.evals.suite import SuiteEvalConfig
+    from workbench.session.runs import RunFolder
 
     run = RunFolder.open(args.resume)
     meta = run.meta()
@@ -276,6 +278,7 @@ def cmd_alfred(args: argparse.Namespace) -> int:
 
     if args.resume:
         return _resume(args)
+    planner_from_args(args)  # a bad planner is said before anything is read
     if not args.dataset:
         raise ConfigError("eval alfred needs --dataset FILE.jsonl (or --resume RUN_DIR)")
     filters = {
@@ -292,8 +295,8 @@ def cmd_alfred(args: argparse.Namespace) -> int:
 def cmd_compare(args: argparse.Namespace) -> int:
     """Two run folders (or reports with episodes): the paired comparison; two plan reports:
     their difference table."""
-    from workbench.evals.compare import compare_runs, comparison_markdown
     from workbench.evals.report import compare_table, load_report
+    from workbench.session.compare import compare_runs, comparison_markdown
 
     paired = [_has_episodes(p) for p in (args.a, args.b)]
     if any(paired) and not all(paired):
@@ -321,7 +324,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
 def _what(source: str) -> str:
     """What ``source`` is, in a few words, for an error."""
-    from workbench.evals.runs import RUN_FILE
+    from workbench.session.runs import RUN_FILE
 
     path = Path(source)
     if path.is_dir() and (path / RUN_FILE).is_file():
@@ -341,7 +344,7 @@ def _what(source: str) -> str:
 
 def _has_episodes(source: str) -> bool:
     """A run folder, or a closed-loop report (it has per-episode rows)."""
-    from workbench.evals.runs import RUN_FILE
+    from workbench.session.runs import RUN_FILE
 
     path = Path(source)
     if path.is_dir():
@@ -356,7 +359,7 @@ def _has_episodes(source: str) -> bool:
 
 
 def cmd_runs(args: argparse.Namespace) -> int:
-    from workbench.evals.runs import list_runs, runs_table
+    from workbench.session.runs import list_runs, runs_table
 
     runs = list_runs(args.dir)
     if args.json:

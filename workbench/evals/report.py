@@ -133,7 +133,7 @@ def _alfred_markdown(report: dict[str, Any]) -> list[str]:
 
 
 def _categories(report: dict[str, Any]) -> list[str]:
-    """Why the unsuccessful episodes failed (``workbench/evals/categories.py``)."""
+    """Why the unsuccessful episodes failed (``workbench/session/categories.py``)."""
     cats = report.get("categories")
     if not cats:
         return []

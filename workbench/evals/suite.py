@@ -25,11 +25,11 @@ from typing import Any, Protocol
 from workbench.console import stdout_to_stderr
 from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.core.redact import redact_urls
-from workbench.evals.categories import category, category_counts
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
 from workbench.evals.suites import Task, suite_tasks
 from workbench.llm.pricing import sum_costs
+from workbench.session.categories import category, category_counts
 from workbench.sim import kind_of, load_world
 
 log = logging.getLogger(__name__)

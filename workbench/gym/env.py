@@ -164,7 +164,7 @@ class WorkbenchEnv(gymnasium.Env):
         else:
             if not instruction:
                 raise ConfigError("the instruction is empty")
-            goal = goal_for_instruction(instruction, self.vocabulary)
+            goal = goal_for_instruction(instruction, self.vocabulary).goal
             if goal is None:
                 raise ConfigError(
                     f"no goal can be read from {instruction!r} in {scene} (name objects of "

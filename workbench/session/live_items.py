@@ -209,6 +209,13 @@ def failure_kinds() -> list[str]:
     return list(FAILURES.keys())
 
 
+def suite_ids() -> list[str]:
+    """The registered task suites (the Evaluate tab's datasets besides an ALFRED file)."""
+    from workbench.sim import SUITES
+
+    return list(SUITES.keys())
+
+
 def scene_ids() -> list[str]:
     """The Scene menu: the hand-made scenes, then ALFRED's floor plans by room type (kitchens,
     living rooms, bedrooms, bathrooms) where their layout files are present."""

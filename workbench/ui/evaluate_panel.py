@@ -1,7 +1,7 @@
 """The Evaluate tab: run, watch, open and compare evaluations without leaving the browser.
 
 A run started here is ``workbench eval alfred`` (or ``eval suite``) in a process of its own,
-writing a run folder (:mod:`workbench.evals.runs`) under the runs root; its episodes run in that
+writing a run folder (:mod:`workbench.session.runs`) under the runs root; its episodes run in that
 process's workers, so the live session of the Run tab goes on as it was. The command line is
 built on the server from the controls (each value already checked against its control by
 :mod:`workbench.ui.controls`): the dataset is the ``serve --alfred`` file or a registered
@@ -31,10 +31,11 @@ from pathlib import Path
 from typing import Any
 
 from workbench.core.errors import ConfigError, WorkbenchError
-from workbench.evals.categories import CATEGORIES, category_counts
-from workbench.evals.runs import RunFolder, default_runs_root, list_runs, new_run_id
 from workbench.session.alfred_records import ANY, rooms_of, task_types
+from workbench.session.categories import CATEGORIES, category_counts
 from workbench.session.live import LiveSession
+from workbench.session.live_items import suite_ids
+from workbench.session.runs import RunFolder, default_runs_root, list_runs, new_run_id
 from workbench.ui.sessions_panel import SessionViewer
 from workbench.ui.text import code, escape, shorten
 
@@ -128,9 +129,14 @@ def aligned_plans(a: dict[str, Any], b: dict[str, Any]) -> str:
         sa = step(pa[i]) if i < len(pa) else ""
         sb = step(pb[i]) if i < len(pb) else ""
         lines.append(f"| {i + 1}{mark} | {sa} | {sb} |")
+    if first is None:
+        lines.append("\nThe final plans are the same: what differs is how their steps went.")
     for side, row in (("A", a), ("B", b)):
         ok = "✓ succeeded" if row.get("success") else f"✗ {escape(str(row.get('category')))}"
-        lines.append(f"\n**{side}**: {ok} — {escape(str(row.get('stop_reason', '')))}")
+        lines.append(
+            f"\n**{side}**: {ok} — {escape(str(row.get('stop_reason', '')))} "
+            f"({row.get('steps', 0)} steps, {row.get('replans', 0)} re-plans)"
+        )
     return "\n".join(lines)
 
 
@@ -157,8 +163,6 @@ class EvaluatePanel:
         runs_root: Path | None = None,
         replay3d: Callable[[Any, Path], None] | None = None,
     ) -> None:
-        from workbench.sim import SUITES
-
         self.live = live
         self.notify = notify
         self.model = model
@@ -172,7 +176,7 @@ class EvaluatePanel:
                 "alfred",
                 str(Path(live.config.alfred).resolve()),
             )
-        for suite in SUITES.keys():
+        for suite in suite_ids():
             self._datasets[f"suite · {suite}"] = ("suite", suite)
         self.dataset = gui.add_dropdown(
             "Dataset", options=list(self._datasets), initial_value=next(iter(self._datasets))
@@ -403,7 +407,7 @@ class EvaluatePanel:
         self._refresh_rows(force=True)
 
     def _on_compare(self, event: Any) -> None:
-        from workbench.evals.compare import compare_runs, comparison_markdown, load_rows
+        from workbench.session.compare import compare_runs, comparison_markdown, load_rows
 
         a, b = self._run_paths.get(self.run_a.value), self._run_paths.get(self.run_b.value)
         if a is None or b is None:

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from workbench.core.errors import ConfigError
-from workbench.evals.categories import CATEGORIES, category_counts
+from workbench.session.categories import CATEGORIES, category_counts
 
 BOOTSTRAP_RESAMPLES = 10_000
 BOOTSTRAP_SEED = 0
@@ -28,7 +28,7 @@ def load_rows(source: str | Path) -> tuple[str, list[dict[str, Any]], dict[str, 
     Raises:
         ConfigError: ``source`` is neither, or holds no episodes.
     """
-    from workbench.evals.runs import RUN_FILE, RunFolder
+    from workbench.session.runs import RUN_FILE, RunFolder
 
     path = Path(source)
     if path.is_dir() and (path / RUN_FILE).is_file():

@@ -9,7 +9,7 @@ DIR`` for one run) holds:
   ``finished``, ``stopped``; a ``running`` run whose process is gone reads as ``interrupted``)
   and, once finished, its headline figures. Rewritten whole (temp file and ``os.replace``).
 - ``episodes.jsonl``: one line per episode, appended (and flushed to disk) as each one ends,
-  with its report row, its ``category`` (:mod:`workbench.evals.categories`) and its session
+  with its report row, its ``category`` (:mod:`workbench.session.categories`) and its session
   folder. A torn last line (a process killed mid-write) is skipped when read.
 - ``sessions/<task id>/``: each episode's session (events, frames, transcript).
 - ``report.json``, ``report.md`` and the PNG, when it ends.
@@ -170,11 +170,9 @@ class RunFolder:
         return {str(r["id"]) for r in self.rows()}
 
     # -- the end -----------------------------------------------------------------------------
-    def finish(self, report: dict[str, Any], state: str = "finished") -> list[Path]:
-        """Write the report files and mark the run ``state`` with its headline figures."""
-        from workbench.evals.report import write_report
-
-        paths = write_report(report, self.path)
+    def finish(self, report: dict[str, Any], state: str = "finished") -> None:
+        """Mark the run ``state`` with the headline figures of its ``report`` (whose files the
+        evaluation writes beside this one)."""
         self.update(
             state=state,
             ended=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
@@ -185,7 +183,6 @@ class RunFolder:
             plw_gc=report.get("plw_gc"),
             categories=report.get("categories"),
         )
-        return paths
 
 
 def summarise(run: RunFolder) -> dict[str, Any]:
