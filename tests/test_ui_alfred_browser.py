@@ -19,6 +19,7 @@ from ui_support import (
     require_browser,
     served,
     text_input,
+    wait_for,
     wait_status,
 )
 
@@ -107,7 +108,8 @@ def test_a_picked_record_walks_its_own_floor_plan(
     wait_status(page, ("ready",), 60)
     button(page, "Run").click()
     wait_status(page, ("succeeded", "failed"), 120)
-    assert _trail_points(server) >= 3  # the walked path is drawn on the floor
+    server.wait_idle()  # the render thread has drawn what the runner published
+    wait_for(lambda: _trail_points(server) >= 3, 20, "the walked path drawn on the floor")
     page.screenshot(path=str(SHOTS / shot))
 
 
@@ -122,5 +124,6 @@ def test_a_floor_plan_from_the_scene_menu_with_a_typed_instruction(
     wait_status(page, ("ready",), 60)
     button(page, "Run").click()
     assert wait_status(page, ("succeeded", "failed"), 120) == "succeeded"
-    assert _trail_points(server) >= 3
+    server.wait_idle()
+    wait_for(lambda: _trail_points(server) >= 3, 20, "the walked path drawn on the floor")
     page.screenshot(path=str(SHOTS / "09-floorplan-kitchen.png"))

@@ -9,7 +9,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+import threading
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -145,8 +147,9 @@ def _evaluate_into(
     """Run ``items`` (tasks, and the declined rows of records that could not become one)
     appending each row to ``run``; then its report over all of its rows.
 
-    Interrupted (Ctrl-C, the browser's Stop), the run is marked ``stopped`` and reported over
-    the episodes it finished (exit 130); ``--resume`` finishes it.
+    Interrupted (Ctrl-C, the browser's Stop), no episode starts any more: those under way finish,
+    the run is marked ``stopped`` and reported over the episodes it finished (exit 130), and
+    ``--resume`` finishes it. A second Ctrl-C stops at once.
     """
     import time
 
@@ -159,11 +162,30 @@ def _evaluate_into(
         run.append(row)
     tasks = [i for i in items if not isinstance(i, dict)]
     t0 = time.perf_counter()
-    state = "finished"
+    stop = threading.Event()
+
+    def on_sigint(*_: Any) -> None:
+        if stop.is_set():
+            raise KeyboardInterrupt  # a second Ctrl-C: stop now
+        stop.set()
+        say("stopping after the episodes under way (Ctrl-C again to stop at once)")
+
+    previous = signal.signal(signal.SIGINT, on_sigint)
     try:
-        run_rows(tasks, cfg, args.workers, ProgressBar(kind), _executor(args), on_row=run.append)
+        run_rows(
+            tasks,
+            cfg,
+            args.workers,
+            ProgressBar(kind),
+            _executor(args),
+            on_row=run.append,
+            stop=stop,
+        )
     except KeyboardInterrupt:
-        state = "stopped"
+        stop.set()
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    state = "stopped" if stop.is_set() else "finished"
     rows = sorted(run.rows(), key=lambda r: order.get(str(r["id"]), len(order)))
     wall = wall_before + time.perf_counter() - t0
     build = alfred_report if kind == "alfred" else build_suite_report

@@ -14,7 +14,9 @@ them in this process or a local process pool when it is given none.
 from __future__ import annotations
 
 import logging
+import signal
 import tempfile
+import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -243,17 +245,24 @@ def _run_in_worker(args: tuple[Task, SuiteEvalConfig]) -> dict[str, Any]:
     return run_task(*args)
 
 
+def _ignore_sigint() -> None:
+    """A worker leaves Ctrl-C to the evaluation's own process, which stops it in order."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def run_local(
     tasks: Sequence[Task],
     cfg: SuiteEvalConfig,
     progress: Progress | None = None,
     workers: int = 1,
     on_row: OnRow | None = None,
+    stop: threading.Event | None = None,
 ) -> list[dict[str, Any]]:
     """The local executor: in this process, or in a pool of ``workers`` processes.
 
     ``on_row`` gets each row as its episode ends (in the order they end); the rows returned are
-    in ``tasks`` order.
+    in ``tasks`` order. Once ``stop`` is set, no episode starts: those under way finish and
+    their rows come back with the others.
     """
     rows: list[dict[str, Any] | None] = [None] * len(tasks)
 
@@ -266,14 +275,23 @@ def run_local(
 
     if workers <= 1:
         for i, t in enumerate(tasks):
+            if stop is not None and stop.is_set():
+                break
             done(i, run_task(t, cfg), i + 1)
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
             futures = {pool.submit(_run_in_worker, (t, cfg)): i for i, t in enumerate(tasks)}
+            count = 0
             try:
-                for count, fut in enumerate(as_completed(futures), 1):
+                for fut in as_completed(futures):
+                    if stop is not None and stop.is_set():
+                        for other in futures:
+                            other.cancel()  # those not started yet; the running ones finish
+                    if fut.cancelled():
+                        continue
+                    count += 1
                     done(futures[fut], fut.result(), count)
-            except BaseException:  # stopped (Ctrl-C, Stop) or failed: run nothing more
+            except BaseException:  # failed, or a second Ctrl-C: run nothing more
                 pool.shutdown(wait=False, cancel_futures=True)
                 raise
     return [r for r in rows if r is not None]
@@ -328,11 +346,13 @@ def run_rows(
     progress: Progress | None = None,
     executor: Executor | None = None,
     on_row: OnRow | None = None,
+    stop: threading.Event | None = None,
 ) -> list[dict[str, Any]]:
     """The rows of ``tasks`` from ``executor`` (or the local one); ``on_row`` gets each as it
-    ends (as the executor returns them, for one that is not local)."""
+    ends (as the executor returns them, for one that is not local); ``stop`` ends a local run
+    after the episodes under way."""
     if executor is None:
-        return run_local(tasks, cfg, progress, workers, on_row)
+        return run_local(tasks, cfg, progress, workers, on_row, stop)
     rows = executor(tasks, cfg, progress)
     for row in rows:
         if on_row:
