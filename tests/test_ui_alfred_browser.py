@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 from ui_support import (
     button,
+    choose,
     chromium_context,
     open_workbench,
     require_browser,
@@ -48,11 +49,6 @@ def server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[WorkbenchApp]:
 def page(server: WorkbenchApp) -> Iterator[object]:
     with chromium_context() as ctx:
         yield open_workbench(ctx, server.url)
-
-
-def choose(page, label: str, option: str) -> None:
-    page.get_by_label(label, exact=True).click()
-    page.get_by_role("option", name=option, exact=True).click()
 
 
 def test_pick_a_living_room_record_then_run_it_and_see_its_goal_met(

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 from ui_support import (
     button,
+    choose,
     chromium_context,
     open_workbench,
     require_browser,
@@ -49,11 +50,6 @@ def page(server: WorkbenchApp) -> Iterator[object]:
         pg = open_workbench(ctx, server.url)
         pg.get_by_role("tab", name="Evaluate", exact=True).click()
         yield pg
-
-
-def choose(page, label: str, option: str) -> None:
-    page.get_by_label(label, exact=True).click()
-    page.get_by_role("option", name=option, exact=True).click()
 
 
 def fill(page, label: str, value: str) -> None:

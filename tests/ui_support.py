@@ -118,5 +118,11 @@ def wait_status(page: Any, wanted: tuple[str, ...], timeout: float = 90.0) -> st
     raise AssertionError(f"status stayed {value!r}, wanted one of {wanted}")
 
 
+def choose(page: Any, label: str, option: str) -> None:
+    """Pick ``option`` in the dropdown labelled ``label``."""
+    page.get_by_label(label, exact=True).click()
+    page.get_by_role("option", name=option, exact=True).click()
+
+
 def button(page: Any, name: str) -> Any:
     return page.get_by_role("button", name=name, exact=True)

@@ -17,6 +17,7 @@ from typing import Any
 
 from workbench.core.errors import ConfigError
 from workbench.session.categories import CATEGORIES, category_counts
+from workbench.session.runs import RUN_FILE, RunFolder, sr_gc
 
 BOOTSTRAP_RESAMPLES = 10_000
 BOOTSTRAP_SEED = 0
@@ -28,8 +29,6 @@ def load_rows(source: str | Path) -> tuple[str, list[dict[str, Any]], dict[str, 
     Raises:
         ConfigError: ``source`` is neither, or holds no episodes.
     """
-    from workbench.session.runs import RUN_FILE, RunFolder
-
     path = Path(source)
     if path.is_dir() and (path / RUN_FILE).is_file():
         run = RunFolder.open(path)
@@ -77,11 +76,6 @@ def bootstrap_ci(a: list[bool], b: list[bool], resamples: int = BOOTSTRAP_RESAMP
     return [round(float(lo), 4), round(float(hi), 4)]
 
 
-def _gc(rows: list[dict[str, Any]]) -> float:
-    total = sum(int(r.get("gc_total") or 0) for r in rows)
-    return round(sum(int(r.get("gc_satisfied") or 0) for r in rows) / total, 4) if total else 0.0
-
-
 def compare_runs(a: str | Path, b: str | Path) -> dict[str, Any]:
     """The paired comparison of run (or report) ``a`` with ``b`` (see the module docstring).
 
@@ -109,8 +103,8 @@ def compare_runs(a: str | Path, b: str | Path) -> dict[str, Any]:
         "n": n,
         "sr_a": round(sr_a, 4),
         "sr_b": round(sr_b, 4),
-        "gc_a": _gc([by_a[i] for i in ids]),
-        "gc_b": _gc([by_b[i] for i in ids]),
+        "gc_a": sr_gc([by_a[i] for i in ids])[1],
+        "gc_b": sr_gc([by_b[i] for i in ids])[1],
         "delta_sr": round(sr_b - sr_a, 4),
         "ci95": bootstrap_ci(ok_a, ok_b),
         "mcnemar_p": float(f"{mcnemar_exact(len(gained), len(lost)):.6g}"),

@@ -185,18 +185,26 @@ class RunFolder:
         )
 
 
+def sr_gc(rows: list[dict[str, Any]]) -> tuple[float, float]:
+    """SR and GC of ``rows`` (GC micro-averaged, as ALFRED does), to four places."""
+    if not rows:
+        return 0.0, 0.0
+    total = sum(int(r.get("gc_total") or 0) for r in rows)
+    met = sum(int(r.get("gc_satisfied") or 0) for r in rows)
+    sr = sum(bool(r.get("success")) for r in rows) / len(rows)
+    return round(sr, 4), round(met / total, 4) if total else 0.0
+
+
 def summarise(run: RunFolder) -> dict[str, Any]:
     """One line of ``workbench runs``: id, when, what, n, SR, GC, state (from the rows when the
     run has not finished)."""
     meta = run.meta()
     rows = run.rows()
     n = len(rows)
-    total = sum(int(r.get("gc_total") or 0) for r in rows)
     sr = meta.get("sr") if meta.get("state") == "finished" else None
     gc = meta.get("gc") if meta.get("state") == "finished" else None
     if sr is None and n:
-        sr = round(sum(bool(r.get("success")) for r in rows) / n, 4)
-        gc = round(sum(int(r.get("gc_satisfied") or 0) for r in rows) / total, 4) if total else 0.0
+        sr, gc = sr_gc(rows)
     what = meta.get("dataset") or meta.get("suite") or "?"
     return {
         "id": meta.get("id", run.path.name),

@@ -35,7 +35,14 @@ from workbench.session.alfred_records import ANY, rooms_of, task_types
 from workbench.session.categories import CATEGORIES, category_counts
 from workbench.session.live import LiveSession
 from workbench.session.live_items import suite_ids
-from workbench.session.runs import RunFolder, default_runs_root, list_runs, new_run_id
+from workbench.session.runs import (
+    EPISODES_FILE,
+    RunFolder,
+    default_runs_root,
+    list_runs,
+    new_run_id,
+    sr_gc,
+)
 from workbench.ui.sessions_panel import SessionViewer
 from workbench.ui.text import code, escape, shorten
 
@@ -57,9 +64,7 @@ def progress_line(rows: list[dict[str, Any]], planned: int, started: float | Non
     n = len(rows)
     if not n:
         return f"0 of {planned} episodes"
-    total = sum(int(r.get("gc_total") or 0) for r in rows)
-    sr = sum(bool(r.get("success")) for r in rows) / n
-    gc = sum(int(r.get("gc_satisfied") or 0) for r in rows) / total if total else 0.0
+    sr, gc = sr_gc(rows)
     line = f"{n} of {planned} episodes · SR {_pct(sr)} · GC {_pct(gc)}"
     if started is not None and n:
         elapsed = max(1e-6, time.time() - started)
@@ -237,6 +242,8 @@ class EvaluatePanel:
         """The run shown in the table (the one running, or one picked)."""
         self._started: float | None = None
         self._rows: list[dict[str, Any]] = []
+        self._seen_size = -1
+        """The size of the shown run's ``episodes.jsonl`` when it was last read."""
         self._episodes: dict[str, dict[str, Any]] = {}
         self._run_paths: dict[str, Path] = {}
         self._compared: tuple[dict[str, dict[str, Any]], dict[str, dict[str, Any]]] | None = None
@@ -357,7 +364,7 @@ class EvaluatePanel:
         log.close()
         self._run = RunFolder(run_dir)
         self._started = time.time()
-        self._rows = []
+        self._rows, self._seen_size = [], -1
         self.start_button.disabled = True
         self.resume_button.disabled = True
         self.stop_button.disabled = False
@@ -464,9 +471,14 @@ class EvaluatePanel:
         run = self._run
         if run is None:
             return
+        try:
+            size = (run.path / EPISODES_FILE).stat().st_size
+        except OSError:
+            size = -1
+        if not force and size == self._seen_size:
+            return  # nothing appended since the last look: no need to read the rows again
+        self._seen_size = size
         rows = run.rows()
-        if not force and len(rows) == len(self._rows):
-            return
         self._rows = rows
         try:
             meta = run.meta()
