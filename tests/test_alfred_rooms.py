@@ -20,6 +20,7 @@ from workbench.evals.alfred_loop import sample
 from workbench.evals.suite import SuiteEvalConfig, run_task
 from workbench.session.alfred_records import find_record, load_records, record_task
 from workbench.sim.household.alfred_room import RoomLayout, RoomWorlds, built_room, record_seed
+from workbench.sim.household.floor_grid import polygon_distance
 from workbench.sim.household.floorplan import floor_plan_room, floor_plans, load_floor_plan
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "valid_seen.jsonl"
@@ -73,6 +74,38 @@ def test_all_120_floor_plans_build_with_every_receptacle_where_alfred_has_it(pla
             assert (
                 0 <= f.position[0] <= b.spec.room.width and 0 <= f.position[1] <= b.spec.room.depth
             )
+
+
+def _rect(f) -> np.ndarray:
+    yaw = math.radians(f.facing_deg)
+    fw, right = np.array([math.cos(yaw), math.sin(yaw)]), np.array([math.sin(yaw), -math.cos(yaw)])
+    c = np.asarray(f.position[:2])
+    w, d = f.size[0] / 2, f.size[1] / 2
+    return np.array(
+        [c + a * d * fw + b * w * right for a, b in ((1, 1), (1, -1), (-1, -1), (-1, 1))]
+    )
+
+
+def test_the_built_furniture_leaves_alfreds_floor_free_in_all_120(plans) -> None:
+    """What stands below the agent's head keeps its radius from nearly every reachable cell
+    (a cell stays blocked only where a piece could not be cut back without leaving where ALFRED
+    has it)."""
+    free = total = 0
+    worst = (1.0, "")
+    for name, b in plans.items():
+        spec = b.spec
+        assert spec.floor is not None and spec.floor.step == 0.25
+        cells = np.array(spec.floor.cells)
+        d = np.full(len(cells), np.inf)
+        for f in spec.furniture:
+            if f.position[2] < spec.agent.height:
+                d = np.minimum(d, polygon_distance(cells, _rect(f)))
+        ok = d >= spec.agent.radius
+        free += int(ok.sum())
+        total += len(cells)
+        worst = min(worst, (float(ok.mean()), name))
+    assert free / total >= 0.97, free / total
+    assert worst[0] >= 0.7, worst
 
 
 def _cells(plan) -> set[tuple[int, int]]:

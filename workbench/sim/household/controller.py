@@ -37,8 +37,9 @@ from workbench.core.world import MotionCallback
 from workbench.sim.household import placement, rules
 from workbench.sim.household.alfred_actions import walk_actions
 from workbench.sim.household.camera import EgoCamera
+from workbench.sim.household.floor_grid import FloorGrid
 from workbench.sim.household.motion import Collision, Mover
-from workbench.sim.household.navigation import GoalRequest, NavGrid
+from workbench.sim.household.navigation import HEAD_OFFSET, GoalRequest, NavGrid
 from workbench.sim.household.queries import SceneQueries
 from workbench.sim.household.scene import KitchenScene
 from workbench.sim.state import WorldState
@@ -65,9 +66,13 @@ class Hooks:
 class Controller(SceneQueries):
     """Executes household subgoals on one scene. ``state`` is replaced on reset and restore."""
 
-    def __init__(self, scene: KitchenScene, camera: EgoCamera, grid: NavGrid) -> None:
+    def __init__(
+        self, scene: KitchenScene, camera: EgoCamera, grid: NavGrid, floor: FloorGrid | None = None
+    ) -> None:
         super().__init__(scene, camera, WorldState())
         self.grid = grid
+        self.floor = floor
+        """The floor's cells, when the scene walks on a grid of them (floor plans)."""
         self._pairs: set[tuple[int, int, int]] = set()
         self._ghosts: set[str] = set()
         self._on_motion: MotionCallback | None = None
@@ -135,15 +140,9 @@ class Controller(SceneQueries):
         hooks: Hooks | None,
         subgoal: Subgoal,
         view: tuple[float, float] = (0.0, math.inf),
+        stand: tuple[float, float] | None = None,
+        target: str | None = None,
     ) -> FailureReason | None:
-        grid = self.grid
-        free, _ = grid.free()
-        start = grid.cell(self.agent_xy())
-        if not free[start[1], start[0]]:
-            near = grid.nearest_free(self.agent_xy(), free)
-            if near is None:
-                return R.NAVIGATION_FAILED
-            start = near
         req = GoalRequest(
             np.asarray(point[:2], dtype=float),
             float(point[2]),
@@ -153,13 +152,12 @@ class Controller(SceneQueries):
             view[0],
             view[1],
         )
-        goal = grid.choose_goal(start, req, self.scene.spec.agent.camera_height)
-        if goal is None:
+        if self.floor is not None:
+            wps = self._route_on_floor(req, point, stand, target)
+        else:
+            wps = self._route_on_free_floor(req)
+        if wps is None:
             return R.NAVIGATION_FAILED
-        path = grid.astar(start, goal)
-        if path is None:
-            return R.NAVIGATION_FAILED
-        wps = grid.waypoints(path, self.agent_xy())
         start = self.state.agent
         fired = [False]
 
@@ -181,6 +179,64 @@ class Controller(SceneQueries):
         self.state.path_length += n
         self.state.walked.extend((float(w[0]), float(w[1])) for w in wps)
         return None
+
+    def _route_on_floor(
+        self,
+        req: GoalRequest,
+        point: np.ndarray,
+        stand: tuple[float, float] | None,
+        target: str | None,
+    ) -> list[np.ndarray] | None:
+        """Waypoints over the floor's cells to where ``req`` is best met (see
+        :mod:`~workbench.sim.household.floor_grid`)."""
+        floor = self.floor
+        assert floor is not None
+        here = self.agent_xy()
+        start = floor.nearest(here)
+        if start is None:
+            return None
+        cam_h = self.scene.spec.agent.camera_height
+        sc = self.scene
+        bodies = set()
+        if target in sc.objects:
+            bodies.add(sc.objects[target].body)
+        elif target in sc.furniture:
+            bodies.add(sc.furniture[target].body)
+
+        def sees(cell: np.ndarray) -> bool:
+            d = np.asarray(point[:2], dtype=float) - cell
+            eye = np.array([*(cell + HEAD_OFFSET * d / max(np.linalg.norm(d), 1e-6)), cam_h])
+            hit = sc.client.rayTest(eye.tolist(), np.asarray(point, dtype=float).tolist())[0]
+            return hit[0] < 0 or hit[0] in bodies or hit[2] > 0.97
+
+        goal = floor.choose(start, req, cam_h, stand, sees if bodies else None)
+        if goal is None:
+            return None
+        cells = floor.route(start, self.state.agent[2], goal)
+        if cells is None:
+            return None
+        wps = floor.waypoints(cells)
+        if np.linalg.norm(floor.points[start] - here) > 1e-3:
+            wps.insert(0, floor.points[start].copy())  # onto the grid first
+        return wps
+
+    def _route_on_free_floor(self, req: GoalRequest) -> list[np.ndarray] | None:
+        """Waypoints over the occupancy grid to where ``req`` is best met."""
+        grid = self.grid
+        free, _ = grid.free()
+        start = grid.cell(self.agent_xy())
+        if not free[start[1], start[0]]:
+            near = grid.nearest_free(self.agent_xy(), free)
+            if near is None:
+                return None
+            start = near
+        goal = grid.choose_goal(start, req, self.scene.spec.agent.camera_height)
+        if goal is None:
+            return None
+        path = grid.astar(start, goal)
+        if path is None:
+            return None
+        return grid.waypoints(path, self.agent_xy())
 
     # ------------------------------------------------------------------ execute
 
@@ -246,7 +302,8 @@ class Controller(SceneQueries):
         self.state.target = inst
         mover = self.mover_for(inst)
         mover.emit(force=True)
-        why = self.approach(mover, point, front, forbid, hooks, sg, view)
+        stand = self.scene.furniture[inst].spec.stand if inst in self.scene.furniture else None
+        why = self.approach(mover, point, front, forbid, hooks, sg, view, stand, inst)
         if why is not None:
             return mover, self._fail(sg, why, f"could not find a way to {inst}", inst)
         if hooks is not None:

@@ -73,6 +73,17 @@ GROWN = (*SURFACES, "Cabinet", "Drawer", "Shelf", "Fridge", "Sofa", "ArmChair", 
 
 SEATS = ("Bed", "Sofa", "ArmChair", "Ottoman")
 
+BASINS = ("Sink", "SinkBasin", "Faucet", "Bathtub", "BathtubBasin")
+"""Sinks and bathtubs with what they bring, which keep their size."""
+
+AGENT_HEIGHT = 1.4
+"""The agent's body height: pieces whose base is above it (wall cabinets) hang over its head."""
+
+CLEAR = 0.27
+"""How near a piece may come to a reachable cell: the agent's radius (0.2) and what handles and
+fronts stick out (0.07), since
+in AI2-THOR nothing stands where its agent can stand."""
+
 _ID = re.compile(r"^([A-Za-z]+)\|([-+]?[0-9.]+)\|([-+]?[0-9.]+)\|([-+]?[0-9.]+)(?:\|(\w+))?$")
 
 
@@ -520,6 +531,58 @@ class _Layout:
                 c = np.clip(it.home, it.rect()[:2], it.rect()[2:])
                 it.xy = it.xy + (it.home - c) * (1 - 0.085 / d)
 
+    def clear_floor(self) -> None:
+        """No piece reaches onto the floor ALFRED's agent stands on: a piece below the agent's
+        head that comes closer than :data:`CLEAR` to a reachable cell is cut back on the side
+        that loses least, keeping it within 0.1 m of the point ALFRED gives for it and at least
+        0.25 m deep and wide (a cell it cannot clear that way stays blocked)."""
+        cells = self.cells
+        if not len(cells):
+            return
+        for it in self.items:
+            if it.z >= AGENT_HEIGHT or it.type in BASINS:
+                continue  # over the head; a basin keeps the size its things need
+            keep = it.home if it.home is not None else it.xy
+            box = list(it.rect())
+            for _ in range(len(cells)):
+                dx = np.maximum(np.maximum(box[0] - cells[:, 0], cells[:, 0] - box[2]), 0.0)
+                dy = np.maximum(np.maximum(box[1] - cells[:, 1], cells[:, 1] - box[3]), 0.0)
+                near = np.nonzero(np.hypot(dx, dy) < CLEAR - 1e-6)[0]
+                best = None
+                for k in near:
+                    c = cells[k]
+                    for side, edge in (
+                        (2, c[0] - CLEAR),
+                        (0, c[0] + CLEAR),
+                        (3, c[1] - CLEAR),
+                        (1, c[1] + CLEAR),
+                    ):
+                        trial = list(box)
+                        trial[side] = edge
+                        axis = side % 2
+                        if trial[2 + axis] - trial[axis] < 0.25 or not (
+                            trial[axis] - 0.07 <= keep[axis] <= trial[2 + axis] + 0.07
+                        ):
+                            continue
+                        if trial[side] * (1 if side < 2 else -1) < box[side] * (
+                            1 if side < 2 else -1
+                        ):
+                            continue  # a cut only shrinks
+                        loss = (box[2] - box[0]) * (box[3] - box[1]) - (trial[2] - trial[0]) * (
+                            trial[3] - trial[1]
+                        )
+                        if best is None or loss < best[0] - 1e-9:
+                            best = (loss, trial)
+                    if best is not None:
+                        break  # the nearest cell that can be cleared, cleared first
+                if best is None:
+                    break
+                box = best[1]
+            f, _ = it.axes()
+            ex, ey = box[2] - box[0], box[3] - box[1]
+            it.xy = np.array([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2])
+            it.depth, it.width = (ex, ey) if abs(f[0]) > 0.5 else (ey, ex)
+
     def inside_walls(self) -> None:
         """No piece reaches past the room's near walls (x = 0, y = 0)."""
         for it in self.items:
@@ -571,6 +634,9 @@ def _furniture_entry(it: _Item) -> dict[str, Any]:
         "position": [round(float(it.xy[0]), 4), round(float(it.xy[1]), 4), round(it.z, 4)],
         "facing_deg": it.facing,
         "size": [round(it.width, 3), round(it.depth, 3), round(it.height, 3)],
+        "stand": None
+        if it.pose_xy is None
+        else [round(float(it.pose_xy[0]), 4), round(float(it.pose_xy[1]), 4)],
     }
 
 
@@ -627,6 +693,7 @@ def floor_plan_room(
     lay.cut_around_sinks()
     lay.separate()
     lay.inside_walls()
+    lay.clear_floor()
     # parents again, now that counters and tables have their final footprints
     placed = [(t, xy, y, lay.parent_of(t, xy, y)) for t, xy, y, _ in placed]
     lay.assign_ids()
@@ -701,6 +768,10 @@ def floor_plan_room(
         "agent": {"radius": 0.2, "camera_height": 1.5, "reach": 1.5},
         "furniture": furniture,
         "objects": objects,
+        "floor": {
+            "step": GRID,
+            "cells": [[round(float(x), 4), round(float(y), 4)] for x, y in lay.cells],
+        },
         "randomisation": {
             "agent_start": start,
             "object_yaw_deg": [0.0, 0.0],

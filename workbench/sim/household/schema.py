@@ -200,6 +200,20 @@ class FurnitureSpec(_Strict):
     regions: list[RegionSpec] | None = None
     """Placement regions; ``null`` derives them from the model."""
     initial: InitialFurnitureState = Field(default_factory=InitialFurnitureState)
+    stand: tuple[float, float] | None = None
+    """World ``(x, y)`` the agent interacts with it from (a floor plan's ALFRED interaction
+    pose, a cell of ``floor``); ``null`` lets navigation choose."""
+
+
+class FloorSpec(_Strict):
+    """The floor the agent walks, as cells of a square grid (a floor plan's reachable
+    positions): the agent stands only on these, moves between neighbours and turns in quarter
+    turns, as ALFRED's agent does."""
+
+    step: Positive = 0.25
+    """Distance between neighbouring cells (ALFRED's MoveAhead)."""
+    cells: list[tuple[float, float]] = Field(min_length=1)
+    """World ``(x, y)`` of every cell."""
 
 
 class ObjectSpec(_Strict):
@@ -264,6 +278,8 @@ class SceneSpec(_Strict):
     furniture: list[FurnitureSpec] = Field(min_length=1)
     objects: list[ObjectSpec] = Field(min_length=1)
     randomisation: RandomisationSpec
+    floor: FloorSpec | None = None
+    """The walkable floor as a grid of cells (floor plans); ``null`` walks free floor."""
 
     _path: Path | None = PrivateAttr(default=None)
 

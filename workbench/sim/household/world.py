@@ -40,6 +40,7 @@ from workbench.sim.goals import View, evaluate_goal
 from workbench.sim.household import placement, rules
 from workbench.sim.household.camera import EgoCamera
 from workbench.sim.household.controller import Controller
+from workbench.sim.household.floor_grid import FloorGrid
 from workbench.sim.household.motion import Mover
 from workbench.sim.household.navigation import NavGrid
 from workbench.sim.household.scene import KitchenScene, quat_yaw
@@ -64,7 +65,8 @@ class KitchenWorld(BulletWorld):
         self.scene = KitchenScene(spec)
         self.camera = EgoCamera(self.scene, width, height)
         self.grid = NavGrid(self.scene)
-        self.controller = Controller(self.scene, self.camera, self.grid)
+        self.floor_grid = FloorGrid(self.scene) if spec.floor is not None else None
+        self.controller = Controller(self.scene, self.camera, self.grid, self.floor_grid)
 
     # ------------------------------------------------------------------ protocol
 
@@ -185,7 +187,11 @@ class KitchenWorld(BulletWorld):
         rs = self.spec.randomisation.agent_start
         free, _ = self.grid.free()
         xy = None
-        for _ in range(200):
+        if self.floor_grid is not None:  # on the cell nearest the start the spec gives
+            k = self.floor_grid.nearest(np.array([np.mean(rs.x), np.mean(rs.y)]))
+            if k is not None:
+                xy = self.floor_grid.points[k].copy()
+        for _ in range(0 if xy is not None else 200):
             cand = np.array([rng.uniform(*rs.x), rng.uniform(*rs.y)])
             i, j = self.grid.cell(cand)
             if free[j, i]:
