@@ -145,6 +145,17 @@ class FloorGrid:
         d = np.linalg.norm(self.points[idx] - np.asarray(xy, dtype=float)[:2], axis=1)
         return int(idx[int(np.argmin(d))])
 
+    def start_cell(self, xy: np.ndarray) -> int | None:
+        """Where an agent put down at ``xy`` stands: the nearest usable cell of a part of the
+        floor that leads somewhere (a quarter of the usable cells or more), not a cell that
+        the built furniture cut off."""
+        ok, _, labels = self.usable()
+        if not ok.any():
+            return None
+        names, counts = np.unique(labels[ok], return_counts=True)
+        big = names[counts >= 0.25 * ok.sum()]
+        return self.nearest(xy, np.isin(labels, big))
+
     # ------------------------------------------------------------------ where to go
 
     def choose(

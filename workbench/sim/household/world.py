@@ -188,7 +188,7 @@ class KitchenWorld(BulletWorld):
         free, _ = self.grid.free()
         xy = None
         if self.floor_grid is not None:  # on the cell nearest the start the spec gives
-            k = self.floor_grid.nearest(np.array([np.mean(rs.x), np.mean(rs.y)]))
+            k = self.floor_grid.start_cell(np.array([np.mean(rs.x), np.mean(rs.y)]))
             if k is not None:
                 xy = self.floor_grid.points[k].copy()
         for _ in range(0 if xy is not None else 200):
