@@ -24,6 +24,7 @@ from workbench.console import (
     stdout_to_stderr,
 )
 from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
+from workbench.session.alfred_cli import add_split_arg
 from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
 from workbench.session.replay_cli import add_replay_planner_arg
@@ -45,6 +46,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         raise ConfigError("give --alfred FILE --record N or --task ID, not both")
     if args.record is not None and not args.alfred:
         raise ConfigError("--record needs --alfred FILE.jsonl")
+    if args.split is not None and not args.alfred:
+        raise ConfigError("--split needs --alfred ALFRED_DIR")
     world = None
     if args.alfred:
         task, world = _alfred_task(args)
@@ -116,16 +119,12 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def _alfred_task(args: argparse.Namespace) -> tuple[Any, Any]:
     """The task and a world of its room for ``--alfred FILE --record N``."""
-    from workbench.session.alfred_records import (
-        find_record,
-        load_records,
-        record_task,
-        record_world,
-    )
+    from workbench.session.alfred_cli import read_dataset
+    from workbench.session.alfred_records import find_record, record_task, record_world
 
     if args.record is None:
         raise ConfigError("--alfred needs --record ID_OR_INDEX")
-    task = record_task(find_record(load_records(args.alfred), args.record))
+    task = record_task(find_record(read_dataset(args.alfred, args.split), args.record))
     with stdout_to_stderr():
         world = record_world(task)
     return task, world
@@ -274,9 +273,13 @@ def build_parser() -> argparse.ArgumentParser:
         "Drawer'); without it the planner's reading of the instruction is the goal",
     )
     run.add_argument(
-        "--alfred", metavar="FILE.jsonl", help="run an ALFRED record in its room (with --record)"
+        "--alfred",
+        metavar="FILE.jsonl|DIR",
+        help="run an ALFRED record in its room (with --record): from a records file, or from an "
+        "ALFRED directory with --split",
     )
     run.add_argument("--record", metavar="ID_OR_INDEX", help="which record of --alfred's file")
+    add_split_arg(run)
     run.add_argument("--seed", type=int)
     add_planner_args(run)
     run.add_argument(
@@ -331,12 +334,13 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _extensions() -> list[Callable[[Any], None]]:
-    """Sub-commands defined next to the code they drive (serve, eval, replay)."""
+    """Sub-commands defined next to the code they drive (serve, eval, replay, alfred)."""
     found = []
     for mod, attr in (
         ("workbench.ui.cli", "register"),
         ("workbench.evals.cli", "register"),
         ("workbench.session.replay_cli", "register"),
+        ("workbench.session.alfred_cli", "register"),
     ):
         try:
             module = __import__(mod, fromlist=[attr])

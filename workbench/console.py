@@ -45,8 +45,9 @@ class ProgressBar:
     """A progress bar on stderr (tqdm's: rate and time left) when it is a terminal; silent
     otherwise. Called with (done, total) as results come back."""
 
-    def __init__(self, label: str) -> None:
+    def __init__(self, label: str, unit: str = "ep") -> None:
         self.label = label
+        self.unit = unit
         self.tty = sys.stderr.isatty()
         self._bar: Any = None
 
@@ -56,7 +57,9 @@ class ProgressBar:
         if self._bar is None:
             from tqdm import tqdm
 
-            self._bar = tqdm(total=total, desc=self.label, unit="ep", file=sys.stderr, leave=True)
+            self._bar = tqdm(
+                total=total, desc=self.label, unit=self.unit, file=sys.stderr, leave=True
+            )
         self._bar.update(done - self._bar.n)
         if done >= total:
             self._bar.close()

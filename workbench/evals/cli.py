@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING, Any
 from workbench import __version__
 from workbench.console import ProgressBar, say
 from workbench.core.errors import ConfigError
+from workbench.session.alfred_cli import add_split_arg
 from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
 
@@ -63,10 +64,10 @@ def _model_dict(args: argparse.Namespace) -> dict[str, Any]:
 def cmd_plans(args: argparse.Namespace) -> int:
     from workbench.evals.fewshot import fewshot_from_args
     from workbench.evals.plans import PlanEvalConfig, evaluate_plans
-    from workbench.session.alfred_records import load_records
+    from workbench.session.alfred_cli import read_dataset
 
     planner = planner_from_args(args)
-    records = load_records(args.dataset, args.limit)
+    records = read_dataset(args.dataset, args.split, args.limit)
     model = _model_dict(args)
     if model.get("provider") == "offline":
         model["knife_habit"] = args.knife_habit
@@ -229,11 +230,11 @@ def _planned_tasks(meta: dict[str, Any]) -> list[Any]:
     """The tasks ``run.json`` planned, rebuilt from its dataset or suite, in its order."""
     from workbench.evals.alfred_loop import alfred_tasks
     from workbench.evals.suites import suite_tasks
-    from workbench.session.alfred_records import load_records
+    from workbench.session.alfred_cli import read_dataset
 
     filters = meta.get("filters") or {}
     if meta.get("kind") == "alfred":
-        records = load_records(meta["dataset"], filters.get("limit"))
+        records = read_dataset(meta["dataset"], meta.get("split"), filters.get("limit"))
         tasks = alfred_tasks(filter_records(records, filters))
     else:
         tasks = suite_tasks(meta["suite"])
@@ -296,22 +297,29 @@ def _closed_loop_config(args: argparse.Namespace, suite: str) -> SuiteEvalConfig
 
 def cmd_alfred(args: argparse.Namespace) -> int:
     from workbench.evals.alfred_loop import alfred_tasks
-    from workbench.session.alfred_records import load_records
+    from workbench.session.alfred_cli import read_dataset
 
     if args.resume:
         return _resume(args)
     planner_from_args(args)  # a bad planner is said before anything is read
     if not args.dataset:
-        raise ConfigError("eval alfred needs --dataset FILE.jsonl (or --resume RUN_DIR)")
+        raise ConfigError(
+            "eval alfred needs --dataset FILE.jsonl or --dataset ALFRED_DIR --split NAME "
+            "(or --resume RUN_DIR)"
+        )
     filters = {
         "limit": args.limit,
         "task_type": args.task_type,
         "room": args.room,
         "sample": args.sample,
     }
-    records = filter_records(load_records(args.dataset, args.limit), filters)
+    records = filter_records(read_dataset(args.dataset, args.split, args.limit), filters)
     spec = {"kind": "alfred", "dataset": str(Path(args.dataset).resolve()), "filters": filters}
-    return _run(args, spec, f"alfred:{Path(args.dataset).name}", alfred_tasks(records))
+    name = Path(args.dataset).name
+    if args.split:
+        spec["split"] = args.split
+        name = f"{name}/{args.split}"
+    return _run(args, spec, f"alfred:{name}", alfred_tasks(records))
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
@@ -415,7 +423,12 @@ def register(sub: Any) -> None:
     evs = ev.add_subparsers(dest="eval_command", required=True)
 
     pl = evs.add_parser("plans", help="static plans for ALFRED records against the expert's")
-    pl.add_argument("--dataset", required=True, help="a JSONL file of ALFRED-format records")
+    pl.add_argument(
+        "--dataset",
+        required=True,
+        help="a JSONL file of ALFRED-format records, or an ALFRED directory (with --split)",
+    )
+    add_split_arg(pl)
     pl.add_argument("--limit", type=int)
     pl.add_argument(
         "--knife-habit",
@@ -443,7 +456,11 @@ def register(sub: Any) -> None:
     al = evs.add_parser(
         "alfred", help="ALFRED records closed-loop, each in its own room (SR, GC by type and room)"
     )
-    al.add_argument("--dataset", help="a JSONL file of ALFRED records with rooms")
+    al.add_argument(
+        "--dataset",
+        help="a JSONL file of ALFRED records with rooms, or an ALFRED directory (with --split)",
+    )
+    add_split_arg(al)
     al.add_argument("--limit", type=int, help="the first N records")
     al.add_argument("--sample", type=int, metavar="N", help="N records spread over the file")
     al.add_argument(

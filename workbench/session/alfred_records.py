@@ -11,8 +11,8 @@ and its room (the floor plan ``scene``, ``object_poses``, ``init_action``, ``obj
 the record was recorded in (:mod:`workbench.sim.household.alfred_room`). The
 planner is given the instruction and the world's vocabulary, never these fields.
 
-``workbench run --alfred``, ``eval alfred`` and the browser's ALFRED picker all read records
-through this module.
+``workbench run --alfred``, ``eval plans``, ``eval alfred`` and the browser's ALFRED picker all
+read records through this module, from a JSONL file or from an ALFRED directory's split.
 """
 
 from __future__ import annotations
@@ -42,6 +42,7 @@ LAYOUT_FIELDS = (
     "object_toggles",
     "dirty_and_empty",
     "expert_path_length",
+    "layouts",
 )
 """What the world is built from (the environment; the planner sees none of it)."""
 
@@ -63,9 +64,34 @@ class AlfredRecord(BaseModel):
         return room if isinstance(room, str) else None
 
 
-def load_records(path: Path | str, limit: int | None = None) -> list[AlfredRecord]:
-    """Read a JSONL file of ALFRED-format records; a bad line is an error naming its number."""
-    path = Path(path)
+def load_records(
+    path: Path | str,
+    limit: int | None = None,
+    split: str | None = None,
+    skipped: list[str] | None = None,
+) -> list[AlfredRecord]:
+    """Read ALFRED-format records: a JSONL file (a bad line is an error naming its number), or
+    the split ``split`` of an ALFRED directory (a clone with its data, its ``data/``, or its
+    ``json_2.1.0/``; :mod:`workbench.session.alfred_import`), read in the split index's order.
+
+    Args:
+        path: the file or directory.
+        limit: the first ``limit`` records only.
+        split: which split of a directory (``valid_unseen``); a file takes none.
+        skipped: a directory's trajectories that give no record are appended here, one line
+            each (they are skipped, the rest is read).
+
+    Raises:
+        ConfigError: no such file or directory, a directory without ``split`` (naming the
+            splits it has), a split given with a file, a bad line, or no records at all.
+    """
+    path = Path(path).expanduser()
+    if path.is_dir():
+        return _directory_records(path, split, limit, skipped)
+    if split is not None:
+        raise ConfigError(
+            f"{path} is a records file; a split ({split!r}) is read from an ALFRED directory only"
+        )
     if not path.is_file():
         raise ConfigError(f"dataset not found: {path}")
     out: list[AlfredRecord] = []
@@ -87,6 +113,31 @@ def load_records(path: Path | str, limit: int | None = None) -> list[AlfredRecor
     if not out:
         raise ConfigError(f"{path}: no records")
     return out
+
+
+def _directory_records(
+    path: Path, split: str | None, limit: int | None, skipped: list[str] | None
+) -> list[AlfredRecord]:
+    """The records of an ALFRED directory's split; each carries the directory's ``gen/layouts``
+    (``layouts``), which its room is built from."""
+    from workbench.session.alfred_import import open_alfred_dir, read_split
+
+    alfred = open_alfred_dir(path)
+    if split is None:
+        have = ", ".join(alfred.splits()) or "none"
+        raise ConfigError(
+            f"{path} is an ALFRED directory: name a split with --split (it has: {have})"
+        )
+    read = read_split(alfred, split, limit=limit)
+    if skipped is not None:
+        skipped.extend(str(p) for p in read.problems)
+    if not read.records:
+        first = f"; the first: {read.problems[0]}" if read.problems else ""
+        raise ConfigError(
+            f"{path}: split {split!r} gives no records ({len(read.problems)} skipped{first})"
+        )
+    extra = {"layouts": str(alfred.layouts)} if alfred.layouts is not None else {}
+    return [AlfredRecord.model_validate(r | extra) for r in read.records]
 
 
 def record_task(rec: AlfredRecord) -> Task:

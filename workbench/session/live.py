@@ -97,9 +97,13 @@ class LiveSession:
         """The records of ``config.alfred`` (empty when there is none or it cannot be read)."""
         self.alfred_error: str | None = None
         """Why ``config.alfred`` could not be read, in one line (the session runs without it)."""
+        self.alfred_skipped: list[str] = []
+        """The trajectories of an ALFRED directory that gave no record, one line each."""
         if self.config.alfred:
             try:
-                self.alfred_records = load_records(self.config.alfred)
+                self.alfred_records = load_records(
+                    self.config.alfred, split=self.config.alfred_split, skipped=self.alfred_skipped
+                )
             except ConfigError as e:
                 self.alfred_error = str(e)
 

@@ -150,8 +150,10 @@ class LiveConfig:
     max_replans: int = 8
     max_retries: int = 2
     alfred: str | None = None
-    """An ALFRED-format JSONL file whose records the browser offers to pick (room, instruction
-    and goal); ``None`` offers none."""
+    """An ALFRED-format JSONL file, or an ALFRED directory, whose records the browser offers to
+    pick (room, instruction and goal); ``None`` offers none."""
+    alfred_split: str | None = None
+    """The split of ``alfred`` to read when it is an ALFRED directory (``valid_unseen``)."""
     endpoints: tuple[tuple[str, str], ...] = ()
     """``(name, base URL)`` of the OpenAI-compatible endpoints the browser may switch to
     (``serve --endpoint NAME=URL``), besides the one ``model`` names."""

@@ -206,12 +206,13 @@ def summarise(run: RunFolder) -> dict[str, Any]:
     if sr is None and n:
         sr, gc = sr_gc(rows)
     what = meta.get("dataset") or meta.get("suite") or "?"
+    what = Path(str(what)).name + (f"/{meta['split']}" if meta.get("split") else "")
     return {
         "id": meta.get("id", run.path.name),
         "path": str(run.path),
         "created": meta.get("created"),
         "kind": meta.get("kind"),
-        "what": f"{Path(str(what)).name} · {meta.get('variant', '?')}"
+        "what": f"{what} · {meta.get('variant', '?')}"
         + (f" · inject {meta['inject_rate']}" if meta.get("inject_rate") else ""),
         "variant": meta.get("variant"),
         "planned": len(meta.get("task_ids") or []),

@@ -68,6 +68,8 @@ class AlfredPicker:
         if error is not None:
             return f"⚠ {escape(error)}"
         name = Path(self.live.config.alfred or "").name
+        if self.live.config.alfred_split:
+            name += f"/{self.live.config.alfred_split}"
         line = f"{len(self.records)} records from {escape(name)}"
         if found is not None:
             listed = f" (the first {MAX_LISTED} listed)" if found > MAX_LISTED else ""

@@ -1,7 +1,8 @@
 """``workbench serve``: the browser workbench on the offline reasoner by default.
 
-``--alfred FILE.jsonl`` adds the Run panel's ALFRED picker; a file that cannot be read is one
-line on stderr, and the workbench serves without the picker.
+``--alfred FILE.jsonl`` (or ``--alfred ALFRED_DIR --split NAME``) adds the Run panel's ALFRED
+picker; records that cannot be read are one line on stderr, and the workbench serves without the
+picker.
 
 Only its own page commands it: the printed URL carries a random token (``--no-token`` serves
 without one, for trusted setups), and binding anything but loopback needs ``--allow-remote``.
@@ -21,6 +22,7 @@ from urllib.parse import urlsplit
 
 from workbench.console import EXIT_OK, say, stdout_to_stderr
 from workbench.core.errors import ConfigError
+from workbench.session.alfred_cli import add_split_arg
 from workbench.session.model_args import add_model_args, model_config_from_args
 from workbench.session.planner_args import add_planner_args, planner_from_args
 from workbench.session.scene_args import add_scene_arg, scene_from_args
@@ -82,6 +84,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         prompts_dir=args.prompts_dir,
         speed=args.speed,
         alfred=args.alfred,
+        alfred_split=args.split,
         endpoints=parse_endpoints(args.endpoint),
         allow_browser_endpoints=args.allow_browser_endpoints,
     )
@@ -89,6 +92,8 @@ def cmd_serve(args: argparse.Namespace) -> int:
     stop = threading.Event()
     with stdout_to_stderr():
         live = LiveSession(config)
+        for line in live.alfred_skipped:
+            say(f"skipped {line}")
         if live.alfred_error is not None:
             say(f"error: --alfred: {live.alfred_error} (serving without the ALFRED picker)")
         app = WorkbenchApp(
@@ -169,9 +174,11 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument(
         "--alfred",
-        metavar="FILE.jsonl",
-        help="ALFRED-format records to pick from in the Run panel (each builds its room)",
+        metavar="FILE.jsonl|DIR",
+        help="ALFRED-format records to pick from in the Run panel (each builds its room): a "
+        "records file, or an ALFRED directory with --split",
     )
+    add_split_arg(p)
     add_model_args(p)
     p.add_argument(
         "--endpoint",

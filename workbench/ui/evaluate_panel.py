@@ -177,10 +177,9 @@ class EvaluatePanel:
         self._datasets: dict[str, tuple[str, str]] = {}
         """Label → (``alfred`` or ``suite``, file or suite id)."""
         if records and live.config.alfred:
-            self._datasets[f"ALFRED · {Path(live.config.alfred).name}"] = (
-                "alfred",
-                str(Path(live.config.alfred).resolve()),
-            )
+            split = live.config.alfred_split
+            name = Path(live.config.alfred).name + (f"/{split}" if split else "")
+            self._datasets[f"ALFRED · {name}"] = ("alfred", str(Path(live.config.alfred).resolve()))
         for suite in suite_ids():
             self._datasets[f"suite · {suite}"] = ("suite", suite)
         self.dataset = gui.add_dropdown(
@@ -272,6 +271,8 @@ class EvaluatePanel:
         argv = [sys.executable, "-m", "workbench.cli", "eval", kind]
         if kind == "alfred":
             argv += ["--dataset", what]
+            if self.live.config.alfred_split:
+                argv += ["--split", self.live.config.alfred_split]
             if self.task_type.value != ANY:
                 argv += ["--task-type", self.task_type.value]
             if self.room.value != ANY:

@@ -39,6 +39,9 @@ class RoomLayout(BaseModel):
     object_toggles: list[dict[str, Any]] = Field(default_factory=list)
     dirty_and_empty: bool = False
     expert_path_length: int | None = None
+    layouts: str | None = None
+    """The folder of layout files to build the floor plan from first (an ALFRED clone's
+    ``gen/layouts/``, when the record was read from it); the shipped ones otherwise."""
 
     @property
     def trial(self) -> str:
@@ -60,7 +63,7 @@ def built_room(layout: RoomLayout) -> BuiltRoom:
     if not layout.object_poses:
         raise ConfigError(f"record {layout.id}: no object_poses to set its room up from")
     try:
-        return floor_plan_room(layout.floor_plan, layout.model_dump())
+        return floor_plan_room(layout.floor_plan, layout.model_dump(), directory=layout.layouts)
     except ConfigError as e:
         msg = str(e)
         raise ConfigError(msg if layout.id in msg else f"record {layout.id}: {msg}") from None

@@ -1,6 +1,7 @@
 """ALFRED's 120 floor plans as household scene specs, built from ALFRED's own layout files.
 
-A floor plan's files (``floorplans/`` in the shared ALFRED data, see its README) give every
+A floor plan's files (ALFRED's ``gen/layouts/``, shipped in ``workbench/data/floorplans/`` with
+ALFRED's licence; :func:`layout_dirs` says where they are looked for) give every
 receptacle with its position (in its AI2-THOR id ``Type|x|y|z``) and the pose the agent
 interacts from (``-openable.json``), the fixed objects the demonstrations touched
 (``-interacted.json``: burners, coffee machines, basins, bins, lamps, ...), the object types present
@@ -33,17 +34,18 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import lru_cache
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from workbench.core.errors import ConfigError
-from workbench.core.paths import checkout_root
 from workbench.sim.household import rules, schema
 from workbench.sim.household.assets import OBJECT_BUILDERS
 from workbench.sim.household.schema import DEFAULT_MODELS, SceneSpec
@@ -90,16 +92,39 @@ def room_type(name: str) -> str | None:
     return next((room for room, r in ROOM_TYPES.items() if n in r), None)
 
 
-def default_floorplans_dir() -> Path:
-    """``$WORKBENCH_ALFRED_DIR/floorplans``; else the checkout's ``../shared/data/alfred``."""
-    import os
+LAYOUT_SUFFIXES = ("-openable.json", "-objects.json", "-layout.npy", "-interacted.json")
+"""A floor plan's layout files (``FloorPlanN`` then the suffix); the last is optional."""
 
-    env = os.environ.get("WORKBENCH_ALFRED_DIR")
+
+def shipped_floorplans_dir() -> Path:
+    """The layout files of the 120 floor plans that ship inside the package."""
+    return Path(str(resources.files("workbench").joinpath("data", "floorplans")))
+
+
+def layout_dirs(directory: str | Path | None = None) -> list[Path]:
+    """Where a floor plan's layout files are looked for, in order, each file in the first that
+    has it: ``directory`` (an ALFRED clone's ``gen/layouts/``, which lacks the
+    ``-interacted.json`` files), ``$WORKBENCH_ALFRED_DIR``'s ``floorplans/`` or ``gen/layouts/``,
+    then the package's own copy. Folders that do not exist are left out."""
+    out: list[Path] = []
+    if directory:
+        out.append(Path(directory).expanduser())
+    env = os.environ.get("WORKBENCH_ALFRED_DIR", "").strip()
     if env:
-        return Path(env) / "floorplans"
-    root = checkout_root()
-    base = root.parent / "shared" / "data" / "alfred" if root else Path("alfred")
-    return base / "floorplans"
+        out += [Path(env).expanduser() / "floorplans", Path(env).expanduser() / "gen" / "layouts"]
+    out.append(shipped_floorplans_dir())
+    return [d for d in dict.fromkeys(out) if d.is_dir()]
+
+
+def default_floorplans_dir() -> Path:
+    """The first folder of :func:`layout_dirs` (the package's copy unless
+    ``$WORKBENCH_ALFRED_DIR`` names others)."""
+    dirs = layout_dirs()
+    return dirs[0] if dirs else shipped_floorplans_dir()
+
+
+def _layout_file(name: str, suffix: str, dirs: Sequence[Path]) -> Path | None:
+    return next((d / f"{name}{suffix}" for d in dirs if (d / f"{name}{suffix}").is_file()), None)
 
 
 @dataclass(frozen=True)
@@ -168,19 +193,25 @@ def load_floor_plan(name: str, directory: str | None = None) -> FloorPlan:
         raise ConfigError(
             f"unknown floor plan {name!r} (ALFRED's are FloorPlan1-30, 201-230, 301-330, 401-430)"
         )
-    d = Path(directory) if directory else default_floorplans_dir()
+    dirs = layout_dirs(directory)
+    where = ", ".join(str(d) for d in dirs) or "none of its folders"
+    openable_f, objects_f, cells_f, inter_f = (
+        _layout_file(name, suffix, dirs) for suffix in LAYOUT_SUFFIXES
+    )
+    if openable_f is None or objects_f is None or cells_f is None:
+        missing = [
+            name + suffix
+            for suffix, f in zip(LAYOUT_SUFFIXES, (openable_f, objects_f, cells_f), strict=False)
+            if f is None
+        ]
+        raise ConfigError(f"floor plan {name}: {', '.join(missing)} not found (looked in {where})")
     try:
-        openable = json.loads((d / f"{name}-openable.json").read_text(encoding="utf-8"))
-        types = json.loads((d / f"{name}-objects.json").read_text(encoding="utf-8"))
-        cells = np.load(d / f"{name}-layout.npy")
-        inter_path = d / f"{name}-interacted.json"
-        interacted = (
-            json.loads(inter_path.read_text(encoding="utf-8")) if inter_path.is_file() else {}
-        )
+        openable = json.loads(openable_f.read_text(encoding="utf-8"))
+        types = json.loads(objects_f.read_text(encoding="utf-8"))
+        cells = np.load(cells_f)
+        interacted = json.loads(inter_f.read_text(encoding="utf-8")) if inter_f else {}
     except (OSError, ValueError) as e:
-        raise ConfigError(
-            f"floor plan {name}: its layout files in {d} cannot be read ({e})"
-        ) from None
+        raise ConfigError(f"floor plan {name}: its layout files cannot be read ({e})") from None
     pieces: dict[str, Piece] = {}
     for key, pose in openable.items():
         parsed = _parse_id(key)
@@ -748,11 +779,14 @@ __all__ = [
     "GRID",
     "Piece",
     "ROOM_TYPES",
+    "LAYOUT_SUFFIXES",
     "default_floorplans_dir",
     "floor_plan_room",
     "floor_plans",
+    "layout_dirs",
     "load_floor_plan",
     "prototypes",
     "room_type",
+    "shipped_floorplans_dir",
     "thor_position",
 ]
