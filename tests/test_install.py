@@ -1,4 +1,5 @@
-"""Installed like any Python package: the wheel carries its scenes and prompts, and runs anywhere.
+"""Installed like any Python package: the wheel carries its scenes, prompts and ALFRED's floor
+plans, and runs anywhere.
 
 The module builds the project as a person's ``pip install`` would, without the network: a source
 distribution of a copy of the checkout (so the build writes nothing into the repository), then a
@@ -36,11 +37,13 @@ import yaml
 
 from workbench.prompts import REQUIRED_TEMPLATES
 from workbench.sim import SCENES, scenes_dir
+from workbench.sim.household.floorplan import LAYOUT_SUFFIXES, floor_plans
 
 pytestmark = pytest.mark.install
 
 ROOT = Path(__file__).resolve().parents[1]
 CHILLED = "Put a chilled apple slice on the dining table"
+PILLOW = "Put a pillow on the sofa"
 NOT_SOURCE = (".git", ".venv", "sessions", ".cache", "__pycache__", "*.egg-info", "build", "dist")
 NOT_SOURCE += (".pytest_cache", ".ruff_cache", "artifacts", "reports")
 
@@ -156,6 +159,11 @@ def test_the_wheel_ships_the_scenes_and_prompts_inside_the_package(installed: In
     assert "workbench/_data/scenes/_template.yaml" in names
     for name in REQUIRED_TEMPLATES:
         assert f"workbench/_data/prompts/{name}.md" in names
+    for plan in floor_plans():
+        for suffix in LAYOUT_SUFFIXES[:3]:
+            assert f"workbench/data/floorplans/{plan}{suffix}" in names, plan + suffix
+    for beside in ("LICENSE", "ATTRIBUTION.md"):
+        assert f"workbench/data/floorplans/{beside}" in names
     outside = sorted(n for n in names if not n.startswith(("workbench/", "workbench-")))
     assert not outside, outside
 
@@ -183,6 +191,29 @@ def test_run_from_anywhere_writes_its_session_to_the_current_directory(
     assert session.parent == cwd / "sessions"
     assert (session / "transcript.md").is_file()
     assert not list(installed.bin.parent.rglob("events.jsonl")), "a session inside the install"
+
+
+def test_a_floor_plan_builds_and_runs_with_no_alfred_data_installed(
+    installed: Installed, cwd: Path
+) -> None:
+    p = installed.run(
+        "run", "--scene", "FloorPlan201", "--instruction", PILLOW, "--json", "--quiet", cwd=cwd
+    )
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["success"] is True and out["path_length"] > 0
+    started = json.loads((Path(out["session_dir"]) / "events.jsonl").read_text().split("\n")[0])
+    assert started["config"]["scene"] == "FloorPlan201"
+    menu = "from workbench.session.live_items import scene_ids; print(*scene_ids())"
+    p = subprocess.run(
+        [str(installed.bin / "python"), "-c", menu],
+        capture_output=True,
+        text=True,
+        env=installed.env,
+        cwd=cwd,
+    )
+    assert p.returncode == 0, p.stderr
+    assert [s for s in p.stdout.split() if s.startswith("FloorPlan")] == floor_plans()
 
 
 def test_scenes_lists_every_shipped_scene(installed: Installed, cwd: Path) -> None:
