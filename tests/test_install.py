@@ -74,6 +74,16 @@ class Installed:
     src: Path
     """The copy of the checkout the wheel was built from."""
 
+    def python(self, code: str, cwd: Path) -> subprocess.CompletedProcess:
+        """``python -c CODE`` of the environment, in ``cwd``."""
+        return subprocess.run(
+            [str(self.bin / "python"), "-c", code],
+            capture_output=True,
+            text=True,
+            env=self.env,
+            cwd=cwd,
+        )
+
     def run(self, *args: str, cwd: Path, timeout: float = 180) -> subprocess.CompletedProcess:
         return subprocess.run(
             [str(self.bin / "workbench"), *args],
@@ -169,13 +179,7 @@ def test_the_wheel_ships_the_scenes_and_prompts_inside_the_package(installed: In
 
 
 def test_the_installed_package_is_the_wheels(installed: Installed, cwd: Path) -> None:
-    p = subprocess.run(
-        [str(installed.bin / "python"), "-c", "import workbench; print(workbench.__file__)"],
-        capture_output=True,
-        text=True,
-        env=installed.env,
-        cwd=cwd,
-    )
+    p = installed.python("import workbench; print(workbench.__file__)", cwd=cwd)
     assert p.returncode == 0, p.stderr
     assert Path(p.stdout.strip()).is_relative_to(installed.bin.parent), p.stdout
 
@@ -205,13 +209,7 @@ def test_a_floor_plan_builds_and_runs_with_no_alfred_data_installed(
     started = json.loads((Path(out["session_dir"]) / "events.jsonl").read_text().split("\n")[0])
     assert started["config"]["scene"] == "FloorPlan201"
     menu = "from workbench.session.live_items import scene_ids; print(*scene_ids())"
-    p = subprocess.run(
-        [str(installed.bin / "python"), "-c", menu],
-        capture_output=True,
-        text=True,
-        env=installed.env,
-        cwd=cwd,
-    )
+    p = installed.python(menu, cwd=cwd)
     assert p.returncode == 0, p.stderr
     assert [s for s in p.stdout.split() if s.startswith("FloorPlan")] == floor_plans()
 
@@ -264,13 +262,7 @@ def test_the_shipped_prompts_are_read_and_copied_never_edited_in_place(
         "except Exception as e:\n"
         "    print(type(e).__name__, e)\n"
     )
-    p = subprocess.run(
-        [str(installed.bin / "python"), "-c", refuse],
-        capture_output=True,
-        text=True,
-        env=installed.env,
-        cwd=cwd,
-    )
+    p = installed.python(refuse, cwd=cwd)
     assert p.stdout.startswith("PromptError") and "--prompts-dir" in p.stdout, p.stdout + p.stderr
 
 
