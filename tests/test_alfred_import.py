@@ -198,6 +198,15 @@ def test_the_clones_own_layouts_build_its_records_rooms(clone: Path) -> None:
     assert load_floor_plan("FloorPlan12", str(clone / "gen" / "layouts")).pieces
 
 
+def test_workbench_alfred_dir_names_a_clone_whose_layouts_come_first(
+    clone: Path, monkeypatch
+) -> None:
+    monkeypatch.setenv("WORKBENCH_ALFRED_DIR", str(clone))
+    assert layout_dirs() == [clone / "gen" / "layouts", shipped_floorplans_dir()]
+    assert layout_dirs(clone / "data")[0] == clone / "data"  # a folder given comes first
+    assert layout_dirs(clone / "missing") == layout_dirs()
+
+
 def test_the_floor_plans_ship_in_the_package_with_alfreds_licence(monkeypatch) -> None:
     monkeypatch.delenv("WORKBENCH_ALFRED_DIR", raising=False)
     shipped = shipped_floorplans_dir()
