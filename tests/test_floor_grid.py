@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from cli_support import wb
 
 from workbench.core.types import Subgoal
 from workbench.sim.household.floor_grid import FloorGrid
@@ -100,19 +99,3 @@ def test_opening_a_receptacle_walks_to_alfreds_pose_for_it(worlds) -> None:
     assert w.path_length() >= 2
     assert drawer.type == "Drawer"
     w.reset(0)
-
-
-def test_a_typed_instruction_in_a_floor_plan_ends_as_asked(tmp_path: Path) -> None:
-    res = wb(
-        "run",
-        "--scene",
-        "FloorPlan201",
-        "--instruction",
-        "Put the remote control on the sofa",
-        "--out",
-        str(tmp_path / "session"),
-        timeout=300,
-    )
-    assert res.returncode == 0, res.stdout[-2000:] + res.stderr[-2000:]
-    assert "SUCCEEDED: plan completed" in res.stderr
-    assert "goal 1/1" in res.stderr

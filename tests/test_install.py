@@ -43,7 +43,7 @@ pytestmark = pytest.mark.install
 
 ROOT = Path(__file__).resolve().parents[1]
 CHILLED = "Put a chilled apple slice on the dining table"
-PILLOW = "Put a pillow on the sofa"
+REMOTE = "Put the remote control on the sofa"
 NOT_SOURCE = (".git", ".venv", "sessions", ".cache", "__pycache__", "*.egg-info", "build", "dist")
 NOT_SOURCE += (".pytest_cache", ".ruff_cache", "artifacts", "reports")
 
@@ -201,7 +201,7 @@ def test_a_floor_plan_builds_and_runs_with_no_alfred_data_installed(
     installed: Installed, cwd: Path
 ) -> None:
     p = installed.run(
-        "run", "--scene", "FloorPlan201", "--instruction", PILLOW, "--json", "--quiet", cwd=cwd
+        "run", "--scene", "FloorPlan201", "--instruction", REMOTE, "--json", "--quiet", cwd=cwd
     )
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
