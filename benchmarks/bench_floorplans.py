@@ -2,7 +2,7 @@
 
 Run ``python benchmarks/bench_floorplans.py [--plans N]``. Prints, over the floor plans (all 120
 by default): the spec build from the layout files and the world build (pybullet bodies), median
-and max; a reset; one egocentric frame (320x240) in the record with the most objects; and the
+and max; a reset; which of ALFRED's reachable cells the agent can stand on, and a route over them; one egocentric frame (320x240) in the record with the most objects; and the
 specs of all valid_seen records (what the geometry test samples).
 """
 
@@ -12,6 +12,8 @@ import argparse
 import statistics
 import time
 from pathlib import Path
+
+import numpy as np
 
 from _timing import timed
 
@@ -33,7 +35,7 @@ def main() -> None:
     ap.add_argument("--plans", type=int, default=120)
     ap.add_argument("--dataset", default=str(DATA))
     args = ap.parse_args()
-    specs, worlds, resets = [], [], []
+    specs, worlds, resets, grids, routes, usable = [], [], [], [], [], []
     with stdout_to_stderr():
         for name in floor_plans()[: args.plans]:
             t = time.perf_counter()
@@ -44,11 +46,28 @@ def main() -> None:
             worlds.append(time.perf_counter() - t)
             t_reset, _ = timed(lambda world=world: world.reset(0), 3)
             resets.append(t_reset)
+            fg = world.floor_grid
+            t = time.perf_counter()
+            ok, _, labels = fg.usable()  # the cells, first time for these door positions
+            grids.append(time.perf_counter() - t)
+            start = fg.start_cell(world.controller.agent_xy())
+            same = np.nonzero(labels == labels[start])[0]
+            far = int(same[np.argmax(np.linalg.norm(fg.points[same] - fg.points[start], axis=1))])
+            t = time.perf_counter()
+            fg.route(start, 0.0, far)
+            routes.append(time.perf_counter() - t)
+            usable.append(float(ok.mean()))
             world.close()
     print(f"{len(specs)} floor plans (no record: one object of each movable type)")
     print(f"  spec from the layout files: {_stats(specs)}")
     print(f"  world (pybullet bodies):    {_stats(worlds)}")
     print(f"  reset:                      {_stats(resets)}")
+    print(f"  ALFRED's cells, usable:     {_stats(grids)} (cold; then cached per door state)")
+    print(f"  route to the farthest cell: {_stats(routes)}")
+    print(
+        f"  cells the agent can stand on: median {100 * statistics.median(usable):.1f}%, "
+        f"least {100 * min(usable):.1f}%"
+    )
     records = load_records(args.dataset)
     t = time.perf_counter()
     layouts = [RoomLayout.model_validate(record_task(r).layout) for r in records]
