@@ -185,6 +185,8 @@ def test_a_typed_instruction_naming_several_objects_has_a_condition_for_each(
     )
     goal = reading.goal
     assert goal is not None and reading.doubt == ""
-    assert (goal.task_type, goal.object_target, goal.parent_target) == ("Clean", "Fork", "Drawer")
-    assert goal.conditions == [{"object": "Spoon", "parent": "Drawer", "state": "clean"}]
-    assert w.evaluate(goal).total == 4
+    assert goal.conditions == [
+        {"object": "Fork", "state": "clean", "parent": "Drawer"},
+        {"object": "Spoon", "state": "clean", "parent": "Drawer"},
+    ]
+    assert w.evaluate(goal).total == 2

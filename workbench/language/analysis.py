@@ -59,10 +59,18 @@ class TaskAnalysis:
     mentions: tuple[Mention, ...] = ()
     """Every thing named in the instruction, grounded to the scene's types."""
     cues: tuple[str, ...] = field(default_factory=tuple)
+    """Human-readable evidence for the reading (``'chilled' → cool it in the fridge``)."""
     described: tuple[PhraseReading, ...] = ()
     """Phrases that describe a thing instead of naming it, and what they were read as
     (:mod:`.meaning`)."""
-    """Human-readable evidence for the reading (``'chilled' → cool it in the fridge``)."""
+    forbidden: tuple[str, ...] = ()
+    """Types the instruction rules out ("not the butter knife", "don't use the microwave",
+    :mod:`.negation`): a plan must not act on them."""
+    wanted_state: str = ""
+    """A state the target must be in, asked for by denying its opposite ("the mug that isn't
+    dirty": ``clean``); the planner cannot choose an instance by it, the goal checks it."""
+    unsure: tuple[str, ...] = ()
+    """Negations the reading cannot honour ("not the red one"), one line each."""
 
     def lacking(self, names: Iterable[str | None], object_types: Iterable[str]) -> list[str]:
         """Those of ``names`` (types) the scene's ``object_types`` lack, in the instruction's

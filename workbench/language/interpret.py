@@ -23,6 +23,7 @@ from workbench.language.analysis import TASK_TYPES, TaskAnalysis
 from workbench.language.examine import ExamineReading
 from workbench.language.meaning import read_meaning
 from workbench.language.mentions import Grounder, find_mentions, repair, tokenize
+from workbench.language.negation import read_negation, ruled_out_types, without
 from workbench.language.placing import PlacingReading
 from workbench.language.reading import APPLIANCE_OF
 
@@ -52,16 +53,26 @@ def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> Ta
                 declined=f'the instruction asks the robot not to act ("{said}"), so there is nothing to do',
                 cues=(f"'{' '.join(lead)}' at the start → a prohibition, not a task",),
             )
-    meaning = read_meaning(instruction, tuple(object_types))
-    if meaning.phrases:
-        words = tokenize(meaning.text)
+    negation = read_negation(instruction)
+    meaning = read_meaning(negation.text, tuple(object_types))
+    words = tokenize(meaning.text)
     tokens, fixed = repair(_plain_conjunctions(words), g)
-    reading = _Interpreter(instruction, tokens, find_mentions(tokens, g, fixed), g)
+    ruled_out = ruled_out_types(negation, g)
+    mentions = [without(m, ruled_out, g) for m in find_mentions(tokens, g, fixed)]
+    reading = _Interpreter(instruction, tokens, mentions, g)
+    reading.cues += [d.note() for d in negation.denials]
     reading.cues += [f"read '{p.span.text}' as {p.answer()}" for p in meaning.phrases]
     reading.cues += [f"read '{orig}' as '{tokens[i]}'" for i, orig in sorted(fixed.items())]
     analysis = reading.analyse()
     if meaning.phrases:
         analysis = replace(analysis, described=meaning.phrases)
+    if negation.denials:
+        analysis = replace(
+            analysis,
+            forbidden=tuple(sorted(ruled_out)),
+            wanted_state=negation.state(),
+            unsure=tuple(negation.unsure()),
+        )
     return analysis
 
 

@@ -4,6 +4,9 @@
 when it fails, runs Vision-based Socratic Re-planning: the validity check on the frame, then
 either a redo (the target is visible, observed, and the action looks feasible) or feedback and
 a re-plan that replaces the plan from the failed step on. Execution resumes at the revised step.
+A revision that repeats the failed step while the verdict's reason still holds (nothing before
+the repeat bears on it, :mod:`workbench.planner.repeats`) is refused, and the episode ends
+saying so.
 
 The loop reaches the world only through :class:`PlannerEnv`: it learns whether a step succeeded
 and what the camera sees, never the simulator's reason for a failure.
@@ -39,6 +42,7 @@ from workbench.planner.protocol import (
     PlannerEnv,
     StepView,
 )
+from workbench.planner.repeats import blocked_repeat, refused_repeat
 from workbench.planner.variants import Variant
 from workbench.prompts import PromptLibrary
 
@@ -275,6 +279,26 @@ class SocraticLoop:
                 return
             parsed = ParsedPlan([], ["the re-planner says no steps remain"])
         st.replans += 1
+        repeat = None
+        if not verdict.valid:
+            tried = st.unchanged_repeats.get(str(sg), 0)
+            repeat = refused_repeat(sg, parsed.subgoals, bool(verdict.target_visible), tried)
+            if repeat is None and blocked_repeat(sg, parsed.subgoals) is not None:
+                st.unchanged_repeats[str(sg)] = tried + 1
+        if repeat is not None:
+            # the step failed for a stated reason, and nothing the revision does first changes it
+            self.emit(
+                Notice(
+                    level="warning",
+                    message=(
+                        f"the revised plan repeats {sg} as its step {repeat + 1} with nothing"
+                        f" before it that changes why it failed ({verdict.reason or 'invalid'});"
+                        " the revision is refused"
+                    ),
+                )
+            )
+            self._finish(False, f"re-plan repeats {sg}, which failed for a reason that still holds")
+            return
         new_plan = Plan(
             version=st.plan.version + 1,
             subgoals=st.plan.subgoals[: st.index] + parsed.subgoals,

@@ -79,6 +79,9 @@ class LoopState:
     """Finished because the plan was carried out (the goal is then checked by the runner)."""
     stop_reason: str = ""
     completed_steps: list[Subgoal] = field(default_factory=list)
+    unchanged_repeats: dict[str, int] = field(default_factory=dict)
+    """Per step (its canonical text): how often a re-plan resumed with it unchanged after an
+    invalid verdict (:mod:`workbench.planner.repeats`)."""
 
 
 @runtime_checkable

@@ -255,6 +255,7 @@ class OfflineReasoner(ChatModel):
             str(inp.get("observed", "")),
             str(inp.get("subgoal", "")),
             str(inp.get("completed", "")),
+            str(inp.get("validity", "")),
         )
         return render_plan(steps) if steps else "No steps remain: the task is complete."
 
@@ -286,6 +287,13 @@ def _plan_answer(steps: list, analysis: TaskAnalysis, types: list[str]) -> str:
     missing = analysis.lacking([n for sg in steps for n in (sg.object, sg.receptacle)], types)
     if missing:
         return f"I cannot make a plan: there is no {' and no '.join(missing)} in this scene."
+    used = next((sg for sg in steps if {sg.object, sg.receptacle} & set(analysis.forbidden)), None)
+    if used is not None:
+        what = next(t for t in analysis.forbidden if t in (used.object, used.receptacle))
+        return (
+            f"I cannot make a plan: the instruction rules out the {what}, and the task needs it"
+            f" ({used})."
+        )
     return render_plan(steps)
 
 

@@ -102,14 +102,17 @@ def _prefer_observed(sg: Subgoal, observed: set[str]) -> Subgoal:
     return Subgoal(action="Put", object=sg.object, receptacle=alt) if alt else sg
 
 
-def _search_unseen(remaining: list[Subgoal], observed: set[str], completed: str) -> list[Edit]:
+def _search_unseen(
+    remaining: list[Subgoal], observed: set[str], completed: str, out_of_sight: bool = False
+) -> list[Edit]:
     """When the feedback can only say "retry" and the thing the step needs has never been
-    seen, look inside an observed container that has not been opened yet."""
+    seen (or is out of sight now, so that a bare retry would fail the same way), look inside
+    an observed container that has not been opened yet."""
     if not remaining:
         return []
     sg = remaining[0]
     wanted = sg.receptacle if sg.action == "Put" and sg.receptacle else sg.object
-    if not observed or wanted in observed or wanted not in af.PICKUPABLE:
+    if not observed or (wanted in observed and not out_of_sight) or wanted not in af.PICKUPABLE:
         return []
     opened = {c.object for c in find_calls(completed or "") if c.action == "Open"}
     for c in container_order(wanted):
@@ -129,8 +132,10 @@ def revise(
     observed_text: str,
     subgoal_text: str = "",
     completed: str = "",
+    validity: str = "",
 ) -> list[Subgoal]:
-    """The revised plan from the failed step on."""
+    """The revised plan from the failed step on (``validity``: the check's answer on the
+    failed step's frame, which says whether its target was in sight)."""
     plan = parse_plan(plan_text or "")
     try:
         k = max(1, int(str(failed_index).strip()))
@@ -148,7 +153,8 @@ def revise(
     }
     edits = read_edits(feedback)
     if edits and all(e.kind == "retry" for e in edits):
-        edits = _search_unseen(remaining, observed, completed) or edits
+        out_of_sight = bool(re.search(r"target visible\s*:\s*no\b", validity or "", re.I))
+        edits = _search_unseen(remaining, observed, completed, out_of_sight) or edits
     revised = apply_edits(remaining, edits, observed)
     return [s for s in revised if s.object] if revised else revised
 
