@@ -30,6 +30,8 @@
 - {scene: kitchen-v1, tests: use, say: "Put the thing you make toast and sandwiches from on the dining table.", goal: "Bread in DiningTable"}
 - {scene: kitchen-v1, tests: use, say: "Warm up something you drink juice from in the microwave and put it on the counter.", goal: "Cup heated in CounterTop"}
 - {scene: kitchen-v1, tests: negation, say: "Put the knife on the dining table, not the butter knife.", goal: "Knife in DiningTable"}
+- {scene: kitchen-v1, tests: negation, say: "Put any knife but the butter knife in the sink.", goal: "Knife in SinkBasin"}
+- {scene: kitchen-v1, tests: negation, say: "Warm the cup, but don't put it on the stove, and set it on the dining table.", goal: "Cup heated in DiningTable"}
 - {scene: kitchen-v1, tests: similar, say: "Put the sharp thing you would cut tomatoes with in the drawer.", goal: "Knife in Drawer"}
 - {scene: livingroom-v1, tests: use, say: "Put the thing you change TV channels with on the couch.", goal: "RemoteControl in Sofa"}
 - {scene: livingroom-v1, tests: use, say: "Put something you water plants with on the coffee table.", goal: "WateringCan in CoffeeTable"}
@@ -52,6 +54,7 @@
 - {scene: livingroom-v1, tests: place, say: "Put the credit card on the seat with arms.", goal: "CreditCard in ArmChair"}
 - {scene: livingroom-v1, tests: use, say: "Put the thing you eat dinner off on the dining table.", goal: "Plate in DiningTable"}
 - {scene: livingroom-v1, tests: negation, say: "Put the credit card, not the keys, in the box.", goal: "CreditCard in Box"}
+- {scene: livingroom-v1, tests: negation, say: "Put the remote on the sofa, but don't use the armchair.", goal: "RemoteControl in Sofa"}
 - {scene: livingroom-v1, tests: relative, say: "Put the thing that lights up a room with a nice smell on the dining table.", goal: "Candle in DiningTable"}
 - {scene: livingroom-v1, tests: use, say: "Put something you'd use to unlock the car on the dresser.", goal: "KeyChain in Dresser"}
 - {scene: bedroom-v1, tests: purpose, say: "Put something to write with in the drawer.", goal: "Pen in Drawer"}
@@ -74,6 +77,7 @@
 - {scene: bedroom-v1, tests: use, say: "Put the ring that holds your house keys in the box.", goal: "KeyChain in Box"}
 - {scene: bedroom-v1, tests: purpose, say: "Put a bowl for cereal on the desk.", goal: "Bowl in Desk"}
 - {scene: bedroom-v1, tests: negation, say: "Put the pencil, not the pen, on the desk.", goal: "Pencil in Desk"}
+- {scene: bedroom-v1, tests: negation, say: "Put the thing you write with, other than the pencil, in the drawer.", goal: "Pen in Drawer"}
 - {scene: bedroom-v1, tests: relative, say: "Put the phone that is on the desk on the bed.", goal: "CellPhone in Bed"}
 - {scene: bathroom-v1, tests: use, say: "Put the rubber thing you unblock a toilet with in the cabinet.", goal: "Plunger in Cabinet"}
 - {scene: bathroom-v1, tests: use, say: "Put the thing you dry your hands on in the sink.", goal: "HandTowel in SinkBasin"}
@@ -88,3 +92,4 @@
 - {scene: bathroom-v1, tests: use, say: "Put the candle that smells nice on the counter.", goal: "Candle in CounterTop"}
 - {scene: bathroom-v1, tests: use, say: "Put something you'd use to clean the mirror in the drawer.", goal: "SprayBottle in Drawer"}
 - {scene: bathroom-v1, tests: similar, say: "Put the liquid soap, not the bar, in the cabinet.", goal: "SoapBottle in Cabinet"}
+- {scene: bathroom-v1, tests: negation, say: "Put the soap bottle in the cabinet, not the spray bottle.", goal: "SoapBottle in Cabinet"}

@@ -83,9 +83,10 @@ def read_goal_words(instruction: str, object_types: tuple[str, ...]) -> GoalWord
     if any(raw[: len(lead)] == list(lead) for lead in _LEADS):
         return GoalWords(notes=("the instruction forbids rather than asks",))
     negation = read_negation(instruction)
-    meaning = read_meaning(negation.text, tuple(object_types))
-    tokens, fixed = repair(tokenize(meaning.text), g)
     ruled_out = ruled_out_types(negation, g)
+    # a described thing is read among the types the instruction does not rule out
+    meaning = read_meaning(negation.text, tuple(t for t in object_types if t not in ruled_out))
+    tokens, fixed = repair(tokenize(meaning.text), g)
     mentions = [without(m, ruled_out, g) for m in find_mentions(tokens, g, fixed)]
     doubts = [*meaning.doubts(), *negation.unsure()]
     reader = _Reader(tokens, mentions, g)

@@ -54,10 +54,11 @@ def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> Ta
                 cues=(f"'{' '.join(lead)}' at the start → a prohibition, not a task",),
             )
     negation = read_negation(instruction)
-    meaning = read_meaning(negation.text, tuple(object_types))
+    ruled_out = ruled_out_types(negation, g)
+    # a described thing is read among the types the instruction does not rule out
+    meaning = read_meaning(negation.text, tuple(t for t in object_types if t not in ruled_out))
     words = tokenize(meaning.text)
     tokens, fixed = repair(_plain_conjunctions(words), g)
-    ruled_out = ruled_out_types(negation, g)
     mentions = [without(m, ruled_out, g) for m in find_mentions(tokens, g, fixed)]
     reading = _Interpreter(instruction, tokens, mentions, g)
     reading.cues += [d.note() for d in negation.denials]
