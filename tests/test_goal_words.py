@@ -21,7 +21,7 @@ def kitchen_types(kitchen) -> tuple[str, ...]:
 
 
 def _conditions(text: str, kitchen_types: tuple[str, ...]) -> list[dict[str, object]]:
-    return list(read_goal_words(text, kitchen_types).conditions)
+    return read_goal_words(text, kitchen_types).all_conditions
 
 
 def test_the_goal_reader_shares_only_the_vocabulary_with_the_planner() -> None:
@@ -99,11 +99,36 @@ def test_negations_reach_the_goal(kitchen_types) -> None:
     assert _conditions("Put any knife but the butter knife on the counter.", kitchen_types) == [
         {"object": "Knife", "parent": "CounterTop"}
     ]
-    assert _conditions("Put the plate that isn't dirty in the cabinet.", kitchen_types) == [
-        {"object": "Plate", "parent": "Cabinet", "state": "clean"}
-    ]
+    words = read_goal_words("Put the plate that isn't dirty in the cabinet.", kitchen_types)
+    assert words.conditions == ({"object": "Plate", "parent": "Cabinet"},)
+    assert words.wanted == ({"object": "Plate", "parent": "Cabinet", "state": "clean"},)
+    # judged as ALFRED's Pick, with the clean plate checked beside it (not a Clean task)
+    assert words.goal is not None and words.goal.task_type == "Pick"
+    assert words.goal.conditions == [{"object": "Plate", "parent": "Cabinet", "state": "clean"}]
     reading = read_goal("Put the egg in the bowl, not the brown one.", kitchen_types)
     assert reading is not None and "cannot be honoured" in reading.doubt
+
+
+@pytest.mark.parametrize(
+    ("text", "task"),
+    [
+        (
+            "Put a chilled tomato slice on the dining table.",
+            ("Cool", "Tomato", True, "DiningTable"),
+        ),
+        ("Put both forks in the drawer.", ("Pick Two", "Fork", False, "Drawer")),
+        (
+            "Put the spoon in a cup and put the cup on the side table.",
+            ("Stack", "Spoon", False, "SideTable"),
+        ),
+        ("Look at the kettle by the light of the lamp.", ("Examine", "Kettle", False, "")),
+        ("Chill a tomato in the fridge.", ("conditions", "Tomato", False, "")),
+    ],
+)
+def test_conditions_of_a_task_s_shape_are_judged_as_that_task(text, task, kitchen_types) -> None:
+    goal = read_goal_words(text, kitchen_types).goal
+    assert goal is not None
+    assert (goal.task_type, goal.object_target, goal.object_sliced, goal.parent_target) == task
 
 
 def test_a_prohibition_has_no_goal(kitchen_types) -> None:
@@ -131,7 +156,7 @@ def test_a_planner_misreading_is_a_doubt_naming_both_readings(kitchen_types) -> 
         "Leave the spoon in the drawer and bring the fork to the table.", kitchen_types
     )
     assert reading is not None and reading.goal is not None
-    assert reading.goal.conditions == [{"object": "Fork", "parent": "DiningTable"}]
+    assert (reading.goal.object_target, reading.goal.parent_target) == ("Fork", "DiningTable")
     assert "the planner read 'Spoon in DiningTable'" in reading.doubt
     assert "the goal reader 'Fork in DiningTable'" in reading.doubt
 
@@ -140,9 +165,7 @@ def test_two_agreeing_readings_carry_no_doubt(kitchen_types) -> None:
     reading = read_goal("Rinse a plate and set it on the dining table.", kitchen_types)
     assert reading is not None and reading.doubt == ""
     assert reading.goal is not None
-    assert reading.goal.conditions == [
-        {"object": "Plate", "state": "clean", "parent": "DiningTable"}
-    ]
+    assert (reading.goal.task_type, reading.goal.object_target) == ("Clean", "Plate")
 
 
 def test_a_planner_misreading_cannot_confirm_itself(run_episode) -> None:

@@ -185,8 +185,6 @@ def test_a_typed_instruction_naming_several_objects_has_a_condition_for_each(
     )
     goal = reading.goal
     assert goal is not None and reading.doubt == ""
-    assert goal.conditions == [
-        {"object": "Fork", "state": "clean", "parent": "Drawer"},
-        {"object": "Spoon", "state": "clean", "parent": "Drawer"},
-    ]
-    assert w.evaluate(goal).total == 2
+    assert (goal.task_type, goal.object_target, goal.parent_target) == ("Clean", "Fork", "Drawer")
+    assert goal.conditions == [{"object": "Spoon", "parent": "Drawer", "state": "clean"}]
+    assert w.evaluate(goal).total == 4

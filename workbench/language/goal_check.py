@@ -123,10 +123,10 @@ def read_goal(instruction: str, object_types: tuple[str, ...]) -> GoalReading | 
         doubts.append("the goal reader reads no goal, only the planner does")
         return GoalReading(goal=planned, doubt="; ".join(doubts))
     if planned is not None:
-        why = compare(list(words.conditions), as_conditions(planned))
+        why = compare(words.all_conditions, as_conditions(planned))
         if why:
             doubts.append(why)
-    elif words.conditions:
+    else:
         doubts.append("the planner reads no goal")
     return GoalReading(goal=words.goal, doubt="; ".join(doubts))
 

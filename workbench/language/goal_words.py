@@ -60,20 +60,87 @@ class GoalWords:
     """The goal conditions read from an instruction, with what the reading is unsure of."""
 
     conditions: tuple[dict[str, object], ...] = ()
-    """In the grammar of ``run --goal`` (:func:`workbench.session.goals.parse_goal`)."""
+    """What the instruction asks to bring about, in the grammar of ``run --goal``
+    (:func:`workbench.session.goals.parse_goal`)."""
+    wanted: tuple[dict[str, object], ...] = ()
+    """A current state asked for by denying its opposite ("the mug that isn't dirty": ``Mug
+    clean in Cabinet``), checked beside the rest."""
     doubts: tuple[str, ...] = ()
     notes: tuple[str, ...] = field(default_factory=tuple)
     """How the words were read, one line each."""
 
     @property
+    def all_conditions(self) -> list[dict[str, object]]:
+        return [dict(c) for c in (*self.conditions, *self.wanted)]
+
+    @property
     def goal(self) -> Goal | None:
+        """The goal to judge by: one of ALFRED's task types when the conditions have that
+        shape (so its conditions are ALFRED's own, partial credit included), else the
+        conditions themselves."""
         if not self.conditions:
             return None
+        task = task_goal(list(self.conditions), [dict(c) for c in self.wanted])
+        if task is not None:
+            return task
         return Goal(
             task_type="conditions",
             object_target=str(self.conditions[0]["object"]),
-            conditions=[dict(c) for c in self.conditions],
+            conditions=self.all_conditions,
         )
+
+
+_TASK_OF_STATE = {None: "Pick", "hot": "Heat", "cold": "Cool", "clean": "Clean"}
+
+
+def task_goal(conds: list[dict[str, object]], extra: list[dict[str, object]]) -> Goal | None:
+    """The ALFRED task whose goal ``conds`` are, if they have one's shape (``None`` if not):
+    a thing held under a lamp that is on (Examine); a thing in a movable container that is in a
+    place (Stack); things in one place, all with the same state change or none (Pick, Heat,
+    Cool, Clean; two of one thing: Pick Two). ``extra`` conditions are checked beside it."""
+    first = conds[0]
+    obj = str(first["object"])
+    whole = ALFRED.source_of_sliced(obj)
+    base = {"object_target": whole or obj, "object_sliced": whole is not None}
+    if (
+        len(conds) == 2
+        and first.get("state") == "held"
+        and conds[1].get("state") == "on"
+        and not any(c.get("parent") for c in conds)
+    ):
+        return Goal(
+            task_type="Examine", toggle_target=str(conds[1]["object"]), conditions=extra, **base
+        )
+    parent = first.get("parent")
+    if (
+        len(conds) == 2
+        and parent in af.MOVABLE_RECEPTACLES
+        and conds[1].get("object") == parent
+        and conds[1].get("parent")
+        and not any(c.get("state") for c in conds)
+    ):
+        return Goal(
+            task_type="Stack",
+            parent_target=str(conds[1]["parent"]),
+            mrecep_target=str(parent),
+            conditions=extra,
+            **base,
+        )
+    state = first.get("state")
+    if not parent or state not in _TASK_OF_STATE:
+        return None
+    if any(c.get("parent") != parent or c.get("state") != state for c in conds[1:]):
+        return None
+    count = int(str(first.get("count", 1)))
+    if count > 2 or (count == 2 and (state is not None or len(conds) > 1)):
+        return None
+    also = [dict(c) for c in conds[1:]]
+    return Goal(
+        task_type="Pick Two" if count == 2 else _TASK_OF_STATE[state],  # type: ignore[index]
+        parent_target=str(parent),
+        conditions=also + extra,
+        **base,
+    )
 
 
 def read_goal_words(instruction: str, object_types: tuple[str, ...]) -> GoalWords:
@@ -92,20 +159,18 @@ def read_goal_words(instruction: str, object_types: tuple[str, ...]) -> GoalWord
     reader = _Reader(tokens, mentions, g)
     conditions = reader.conditions()
     state = negation.state()
+    wanted = []
     if state and conditions:
-        first = conditions[0]
-        extra = {k: v for k, v in first.items() if k != "state"} | {"state": state}
-        conditions = [first, extra, *conditions[1:]] if "state" in first else [extra]
-        conditions += reader.rest
+        wanted = [{k: v for k, v in conditions[0].items() if k != "state"} | {"state": state}]
     present = set(object_types)
-    for c in conditions:
+    for c in conditions + wanted:
         for key in ("object", "parent"):
             t = str(c.get(key, ""))
             if t and t not in present and ALFRED.source_of_sliced(t) not in present:
                 return GoalWords(doubts=(f"the scene has no {t}",), notes=tuple(reader.notes))
     if any(t in ruled_out for c in conditions for t in (c.get("object"), c.get("parent"))):
         doubts.append("the goal needs a thing the instruction rules out")
-    return GoalWords(tuple(conditions), tuple(doubts), tuple(reader.notes))
+    return GoalWords(tuple(conditions), tuple(wanted), tuple(doubts), tuple(reader.notes))
 
 
 class _Reader:
@@ -116,7 +181,6 @@ class _Reader:
         self.mentions = mentions
         self.g = g
         self.notes: list[str] = []
-        self.rest: list[dict[str, object]] = []
         named = {j for m in mentions for j in range(m.start, m.end)}
         self.free_words = [(j, w) for j, w in enumerate(tokens) if j not in named]
 
@@ -190,7 +254,6 @@ class _Reader:
         out = [first]
         for other in self._also(thing):
             c = {k: v for k, v in first.items() if k != "count"} | {"object": other.type}
-            self.rest.append(c)
             out.append(c)
         return out
 
@@ -311,4 +374,4 @@ class _Reader:
         return out
 
 
-__all__ = ["GoalWords", "read_goal_words"]
+__all__ = ["GoalWords", "read_goal_words", "task_goal"]
