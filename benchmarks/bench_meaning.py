@@ -5,6 +5,9 @@ Measures, on the CPU and offline:
 - the sentence-embedding model's load time (import and weights, in a fresh process),
 - reading time per instruction of the described set (``tests/data/described_instructions.yaml``)
   with the model loaded: median and p95 of finding and reading its descriptive phrases,
+- the typed goal of each instruction as the goal reader reads it, checked against the planner's
+  reading (no goal given): time per instruction, how many match the set's goal, how many carry a
+  doubt, and which are wrong without one,
 - the whole described set closed loop with each goal given (SR, by kind of description, and
   the runs that reported success on a final state that misses the goal: there must be none).
 
@@ -80,6 +83,7 @@ def main() -> None:
         "reading_ms_p95": round(1000 * times[int(0.95 * (len(times) - 1))], 1),
         "instructions": len(items),
     }
+    report |= goal_readings(items, types)
     if not args.no_episodes:
         from workbench.llm.registry import make_model
 
@@ -100,6 +104,17 @@ def main() -> None:
         f"reading per instruction:      median {report['reading_ms_median']:.1f} ms, "
         f"p95 {report['reading_ms_p95']:.1f} ms ({len(items)} instructions)"
     )
+    print(
+        f"typed goal, both readings:    median {report['goal_ms_median']:.1f} ms, "
+        f"p95 {report['goal_ms_p95']:.1f} ms"
+    )
+    print(
+        f"goal reader vs the set's goals: {report['goal_right']} of {len(items)} right, "
+        f"{report['goal_doubted']} with a doubt, {len(report['goal_wrong_unflagged'])} wrong "
+        "without one"
+    )
+    for say in report["goal_wrong_unflagged"]:
+        print(f"  wrong, no doubt: {say}")
     if "sr" in report:
         print(
             f"described set, goal given:    SR {report['sr']:.3f} over {report['n']} "
@@ -110,6 +125,40 @@ def main() -> None:
         print(f"success on a missed goal:     {len(report['false_success'])}")
         for say, plan in report["failed"]:
             print(f"  failed: {say}  plan: {', '.join(plan) or '(none)'}")
+
+
+def goal_readings(items: list, types: dict[str, tuple[str, ...]]) -> dict:
+    """How the goal reader (checked against the planner's reading) reads each instruction of
+    the set, without the goal the set gives: time per instruction (both readings, the meaning
+    cache cleared), how many goals match the person's, how many carry a doubt, and which are
+    wrong with no doubt (a verdict on those could be wrong)."""
+    from workbench.language.goal_check import compare, read_goal
+    from workbench.language.goal_words import read_goal_words
+    from workbench.language.meaning import read_meaning
+    from workbench.session.goals import parse_goal
+
+    times, right, doubted, unflagged = [], 0, 0, []
+    for it in items:
+        read_meaning.cache_clear()
+        t = time.perf_counter()
+        reading = read_goal(it.say, types[it.scene])
+        times.append(time.perf_counter() - t)
+        words = read_goal_words(it.say, types[it.scene])
+        want = parse_goal(it.goal).conditions
+        ok = bool(words.conditions) and compare(want, words.all_conditions) == ""
+        doubt = reading is None or reading.goal is None or bool(reading.doubt)
+        right += ok
+        doubted += doubt
+        if not ok and not doubt:
+            unflagged.append(it.say)
+    times.sort()
+    return {
+        "goal_ms_median": round(1000 * statistics.median(times), 1),
+        "goal_ms_p95": round(1000 * times[int(0.95 * (len(times) - 1))], 1),
+        "goal_right": right,
+        "goal_doubted": doubted,
+        "goal_wrong_unflagged": unflagged,
+    }
 
 
 def time_setup() -> dict:
