@@ -42,7 +42,12 @@ from workbench.language import affordances as af
 from workbench.language import lexicon as lx
 from workbench.language.meaning import read_meaning
 from workbench.language.mentions import Grounder, Mention, find_mentions, repair, tokenize
-from workbench.language.negation import read_negation, ruled_out_types, without
+from workbench.language.negation import (
+    forbids_the_task,
+    read_negation,
+    ruled_out_types,
+    without,
+)
 
 _DEST = af.words("in on at to into onto inside")
 """Prepositions (as :mod:`.mentions` normalises them) that can say where a thing goes."""
@@ -52,7 +57,6 @@ _TOOL_OF = {"hot": ("Microwave",), "cold": ("Fridge",), "clean": ("SinkBasin", "
 _STATE_OF_TOOL = {t: s for s, tools in _TOOL_OF.items() for t in tools}
 _COUNT_WORDS = lx.words("two both pair couple another second")
 _LOOK_WORDS = lx.EXAMINE_WORDS | lx.words("lit light illuminate illuminating")
-_LEADS = (("don", "t"), ("dont",), ("do", "not"), ("never",))
 
 
 @dataclass(frozen=True)
@@ -147,7 +151,7 @@ def read_goal_words(instruction: str, object_types: tuple[str, ...]) -> GoalWord
     """The goal conditions ``instruction`` asks for in a scene of ``object_types``."""
     g = Grounder.of(tuple(object_types))
     raw = tokenize(instruction)
-    if any(raw[: len(lead)] == list(lead) for lead in _LEADS):
+    if forbids_the_task(raw):
         return GoalWords(notes=("the instruction forbids rather than asks",))
     negation = read_negation(instruction)
     ruled_out = ruled_out_types(negation, g)

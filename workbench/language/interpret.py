@@ -23,14 +23,16 @@ from workbench.language.analysis import TASK_TYPES, TaskAnalysis
 from workbench.language.examine import ExamineReading
 from workbench.language.meaning import read_meaning
 from workbench.language.mentions import Grounder, find_mentions, repair, tokenize
-from workbench.language.negation import read_negation, ruled_out_types, without
+from workbench.language.negation import (
+    forbids_the_task,
+    read_negation,
+    ruled_out_types,
+    without,
+)
 from workbench.language.placing import PlacingReading
 from workbench.language.reading import APPLIANCE_OF
 
 _PUSH_VERBS = lx.words("push pushing slide sliding shove nudge")
-_PROHIBITIONS = (("don", "t"), ("dont",), ("do", "not"), ("never",))
-"""Openings that forbid rather than ask ("don't put the mug in the sink"); the word before
-may be "please"."""
 
 
 def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> TaskAnalysis:
@@ -43,16 +45,16 @@ def interpret(instruction: str, object_types: list[str] | tuple[str, ...]) -> Ta
     """
     g = Grounder.of(tuple(object_types))
     words = tokenize(instruction)
-    for lead in _PROHIBITIONS:
-        if words[: len(lead)] == list(lead) or words[1 : 1 + len(lead)] == list(lead):
-            said = " ".join(instruction.split())
-            return TaskAnalysis(
-                instruction=instruction,
-                task_type="Pick",
-                object_target="",
-                declined=f'the instruction asks the robot not to act ("{said}"), so there is nothing to do',
-                cues=(f"'{' '.join(lead)}' at the start → a prohibition, not a task",),
-            )
+    lead = forbids_the_task(words)
+    if lead:
+        said = " ".join(instruction.split())
+        return TaskAnalysis(
+            instruction=instruction,
+            task_type="Pick",
+            object_target="",
+            declined=f'the instruction asks the robot not to act ("{said}"), so there is nothing to do',
+            cues=(f"'{lead}' at the start → a prohibition, not a task",),
+        )
     negation = read_negation(instruction)
     ruled_out = ruled_out_types(negation, g)
     # a described thing is read among the types the instruction does not rule out

@@ -195,6 +195,19 @@ def _after_any(text: str, at: int) -> bool:
     return any(w in ("any", "anything", "everything", "all", "every", "whatever") for w in before)
 
 
+_TASK_PROHIBITIONS = (("don", "t"), ("dont",), ("do", "not"), ("never",))
+"""Openings that forbid the whole task rather than ask for one ("don't put the mug in the
+sink"); the word before may be "please"."""
+
+
+def forbids_the_task(words: list[str]) -> str:
+    """The opening of tokenized ``words`` that forbids the whole task ('' when none does)."""
+    for lead in _TASK_PROHIBITIONS:
+        if words[: len(lead)] == list(lead) or words[1 : 1 + len(lead)] == list(lead):
+            return " ".join(lead)
+    return ""
+
+
 def ruled_out_types(negation: Negation, g: Grounder) -> frozenset[str]:
     """The scene's types the negated phrases name ("not the butter knife": ButterKnife)."""
     out = set()
@@ -214,4 +227,12 @@ def without(m: Mention, ruled_out: frozenset[str], g: Grounder) -> Mention:
     return replace(m, type=rest[0], candidates=rest) if rest else m
 
 
-__all__ = ["OPPOSITE_STATE", "Denial", "Negation", "read_negation", "ruled_out_types", "without"]
+__all__ = [
+    "OPPOSITE_STATE",
+    "Denial",
+    "Negation",
+    "forbids_the_task",
+    "read_negation",
+    "ruled_out_types",
+    "without",
+]
