@@ -71,3 +71,20 @@ def test_the_offline_re_planner_never_repeats_a_blocked_step(run_episode) -> Non
     )
     assert result["success"], result["stop_reason"]
     assert not any(e.kind == "notice" and "refused" in e.message for e in runner.log.events)
+
+
+def test_the_offline_re_planner_looks_inside_when_a_seen_thing_is_out_of_sight() -> None:
+    """A retry of a pickup whose target is out of sight would fail the same way: the offline
+    re-planner opens a container it has seen and not opened yet, even when the thing itself was
+    seen before (it may have been put away since)."""
+    from workbench.llm.offline.replan import revise
+
+    feedback = "Q1: What went wrong?\nA1: No Pen is visible.\nQ2: What should change?\nA2: Retry Pickup(Pen)."
+    plan = "1. Pickup(Pen)\n2. Put(Pen, Desk)"
+    out_of_sight = "Target visible: no\nAction feasible: no\nVerdict: invalid\nReason: no pen"
+    revised = revise(plan, "1", feedback, "Pen, Drawer, Desk", "Pickup(Pen)", "", out_of_sight)
+    assert revised[:3] == [sg("Open", "Drawer"), sg("Pickup", "Pen"), sg("Close", "Drawer")]
+    in_view = "Target visible: yes\nAction feasible: yes\nVerdict: valid\nReason: in view"
+    assert revise(plan, "1", feedback, "Pen, Drawer, Desk", "Pickup(Pen)", "", in_view)[0] == sg(
+        "Pickup", "Pen"
+    )
