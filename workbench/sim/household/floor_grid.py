@@ -20,7 +20,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from workbench.sim.household.navigation import HEAD_OFFSET, GoalRequest
+from workbench.sim.household.navigation import GoalRequest, standing_cost
 from workbench.sim.household.scene import KitchenScene
 
 MARGIN = 0.005
@@ -180,22 +180,7 @@ class FloorGrid:
                 dist = float(np.linalg.norm(self.points[k] - req.target_xy))
                 if dist <= req.reach - 0.05:
                     return k
-        p = self.points[idx]
-        dx, dy = p[:, 0] - req.target_xy[0], p[:, 1] - req.target_xy[1]
-        dist = np.hypot(dx, dy)
-        cam = dist - HEAD_OFFSET
-        want = float(np.clip(0.7 * (camera_h - req.target_z), 0.35, 1.0))
-        if req.view_min > 0:
-            want = max(want, req.view_min + 0.08)
-        if req.view_max < math.inf:
-            want = max(0.3, min(want, req.view_max - 0.08))
-        cost = np.abs(cam - want) + 1.0 * (cam < req.view_min) + 1.0 * (cam > req.view_max)
-        if req.front is not None:
-            cosang = (dx * req.front[0] + dy * req.front[1]) / np.maximum(dist, 1e-6)
-            cost += (1.2 if req.view_min > 0 else 0.6) * (1.0 - cosang)
-        cost += 3.0 * (dist > req.reach - 0.05)
-        cost += 0.03 * np.linalg.norm(p - self.points[start], axis=1)
-        cost = np.round(cost, 6)
+        cost = standing_cost(self.points[idx], req, camera_h, self.points[start])
         order = idx[np.lexsort((idx, cost))]
         if sees is not None:
             for k in order[:8]:

@@ -45,6 +45,29 @@ class GoalRequest:
     """Largest such distance from which it shows over a rim in front of it (a drawer's front)."""
 
 
+def standing_cost(
+    points: np.ndarray, req: GoalRequest, camera_h: float, here: np.ndarray
+) -> np.ndarray:
+    """How badly each of ``points`` (n, 2) serves as where to stand for ``req``: off the
+    viewing distance the target's height asks for (or outside its ``view_min``..``view_max``),
+    not in front of an enclosing piece, out of reach, far from ``here``."""
+    dx, dy = points[:, 0] - req.target_xy[0], points[:, 1] - req.target_xy[1]
+    dist = np.hypot(dx, dy)
+    cam = dist - HEAD_OFFSET
+    want = float(np.clip(0.7 * (camera_h - req.target_z), 0.35, 1.0))
+    if req.view_min > 0:
+        want = max(want, req.view_min + 0.08)
+    if req.view_max < math.inf:
+        want = max(0.3, min(want, req.view_max - 0.08))
+    cost = np.abs(cam - want) + 1.0 * (cam < req.view_min) + 1.0 * (cam > req.view_max)
+    if req.front is not None:
+        cosang = (dx * req.front[0] + dy * req.front[1]) / np.maximum(dist, 1e-6)
+        cost += (1.2 if req.view_min > 0 else 0.6) * (1.0 - cosang)
+    cost += 3.0 * (dist > req.reach - 0.05)
+    cost += 0.03 * np.linalg.norm(points - np.asarray(here, dtype=float), axis=1)
+    return np.round(cost, 6)
+
+
 class NavGrid:
     """Occupancy grid of one scene; cached per articulation state."""
 
@@ -134,23 +157,8 @@ class NavGrid:
         jj, ii = np.nonzero(allowed)
         if len(ii) == 0:
             return None
-        px, py = self.cx[jj, ii], self.cy[jj, ii]
-        dx, dy = px - req.target_xy[0], py - req.target_xy[1]
-        dist = np.hypot(dx, dy)
-        cam = dist - HEAD_OFFSET
-        want = float(np.clip(0.7 * (camera_h - req.target_z), 0.35, 1.0))
-        if req.view_min > 0:
-            want = max(want, req.view_min + 0.08)
-        if req.view_max < math.inf:
-            want = max(0.3, min(want, req.view_max - 0.08))
-        cost = np.abs(cam - want) + 1.0 * (cam < req.view_min) + 1.0 * (cam > req.view_max)
-        if req.front is not None:
-            cosang = (dx * req.front[0] + dy * req.front[1]) / np.maximum(dist, 1e-6)
-            cost += (1.2 if req.view_min > 0 else 0.6) * (1.0 - cosang)
-        cost += 3.0 * (dist > req.reach - 0.05)
-        s = self.center(start)
-        cost += 0.03 * np.hypot(px - s[0], py - s[1])
-        cost = np.round(cost, 6)
+        points = np.stack([self.cx[jj, ii], self.cy[jj, ii]], axis=1)
+        cost = standing_cost(points, req, camera_h, self.center(start))
         k = int(np.lexsort((ii, jj, cost))[0])
         return int(ii[k]), int(jj[k])
 
