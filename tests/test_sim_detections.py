@@ -112,3 +112,17 @@ def test_a_wide_held_object_leaves_the_receptacle_in_view(world: KitchenWorld) -
     seen = by_instance(world.observe())
     assert seen["Pan_1"].attributes["held"] is True
     assert "DishSponge_1" in seen, "the sponge in the basin is visible"
+
+
+def test_a_box_is_seen_open_or_closed() -> None:
+    """A box's flaps (a laptop's lid) are a state of the object, and plain to see."""
+    w = load_world("livingroom-v1", seed=0)
+    try:
+        box = w.controller.execute(sg("Pickup", "Box"))
+        assert box.success, box.message
+        seen = by_instance(w.observe())[box.instance]
+        assert seen.attributes["open"] is True
+        assert w.controller.execute(sg("Close", "Box")).success
+        assert by_instance(w.observe())[box.instance].attributes["open"] is False
+    finally:
+        w.close()

@@ -153,5 +153,7 @@ class EgoCamera(SegCamera):
             attrs["sliced"] = True
         elif rules.is_sliceable(o.type):
             attrs["sliced"] = o.sliced
+        if rules.is_openable(o.type):  # a laptop's lid, a box's flaps: plain to see
+            attrs["open"] = o.open
         attrs["held"] = o.held
         return o.type, attrs
