@@ -86,6 +86,9 @@ class WorldState:
     """Where the agent has walked this episode (world ``(x, y)`` points, for the browser)."""
     put_into: dict[str, str] = field(default_factory=dict)
     """Object type -> the receptacle instance an object of that type was last put into."""
+    unseen: set[str] = field(default_factory=set)
+    """Objects the agent walked to and could not see (hidden behind or under something): the
+    next Pickup or Slice of their type tries another one first."""
 
     def copy(self) -> WorldState:
         return copy.deepcopy(self)

@@ -369,10 +369,16 @@ class Controller(SceneQueries):
         return None
 
     def _check_object_at_hand(self, sg: Subgoal, inst: str) -> Outcome | None:
-        """Like :meth:`_check_at_hand` for an object, which must still be in play."""
+        """Like :meth:`_check_at_hand` for an object, which must still be in play; one the
+        agent came to and could not see is remembered (the next try takes another)."""
         if not self.state.objects[inst].active:
             return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not there", inst)
-        return self._check_at_hand(sg, inst, self.object_point(inst))
+        fail = self._check_at_hand(sg, inst, self.object_point(inst))
+        if fail is not None and fail.reason == R.NOT_VISIBLE:
+            self.state.unseen.add(inst)
+        else:
+            self.state.unseen.discard(inst)
+        return fail
 
     def _pickup(self, sg: Subgoal, on_motion, hooks) -> Outcome:
         typ = sg.object

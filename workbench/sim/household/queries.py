@@ -143,7 +143,7 @@ class SceneQueries:
         Order: not the instance of this type that was just put down (Pick Two picks a second
         one), not enclosed in a closed container, the receptacle something was just put into
         (Stack picks up that mug), inside the container just opened ("open the fridge, take the
-        apple"), nearest.
+        apple"), not one the agent went to and could not see, nearest.
         """
         cands = [o for o in self.active_objects(typ) if not self.state.objects[o].held]
         if not cands:
@@ -159,6 +159,7 @@ class SceneQueries:
                 self.enclosed(o),
                 o != filled,
                 opened is not None and self.root_furniture(o) != opened,
+                o in self.state.unseen,
                 round(self.horizontal_distance(self.object_point(o)), 6),
                 o,
             )
