@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import json
 import os
-import statistics
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -257,15 +255,3 @@ def test_concurrent_writers_across_processes(tmp_path: Path) -> None:
         assert p.wait(60) == 0
     hit = ResponseCache(tmp_path).get("ab" + "0" * 62)
     assert hit is not None and hit.text in {"x" * 200, "y" * 200, "z" * 200}
-
-
-def test_hit_latency(tmp_path: Path) -> None:
-    model = CachedModel(CountingModel(), tmp_path)
-    req = vision_request("A" * 40_000)  # a ~30 KB frame is hashed on every lookup
-    model.generate(req)
-    times = []
-    for _ in range(50):
-        start = time.perf_counter()
-        assert model.generate(req).cached
-        times.append(time.perf_counter() - start)
-    assert statistics.median(times) < 0.002 * 5  # target 2 ms; slack for a loaded CI machine

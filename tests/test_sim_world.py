@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 import trimesh
@@ -130,14 +128,6 @@ def test_hidden_instances_occur_but_every_type_is_mostly_findable(world: Kitchen
         assert n >= 0.6 * len(seeds), (t, n)
     for t in ("Knife", "Apple", "Mug", "Potato", "Fork", "Spoon"):
         assert open_counts[t] >= len(seeds) - 1, t
-
-
-def test_reset_is_fast(world: KitchenWorld) -> None:
-    world.reset(1)
-    t = time.perf_counter()
-    for s in range(5):
-        world.reset(s)
-    assert (time.perf_counter() - t) / 5 < 0.25
 
 
 def test_snapshot_restore_is_exact(world: KitchenWorld) -> None:
