@@ -19,7 +19,6 @@ import tempfile
 import threading
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Protocol
@@ -29,6 +28,7 @@ from workbench.core.errors import ConfigError, LLMConfigError, WorkbenchError
 from workbench.core.redact import redact_urls
 from workbench.evals.fewshot import FewShotConfig
 from workbench.evals.metrics import exact_match
+from workbench.evals.pool import Lost, run_pool
 from workbench.evals.suites import Task, suite_tasks
 from workbench.llm.pricing import sum_costs
 from workbench.session.categories import category, category_counts
@@ -126,6 +126,18 @@ def declined_row(
         "plan_exact": None,
         "category": "declined",
     }
+
+
+def lost_row(task: Task, reason: str) -> dict[str, Any]:
+    """The row of an episode whose worker process died while running it: an ``execution error``
+    saying how (``was killed by SIGKILL``), so the run's other episodes stand."""
+    why = f"the worker process running it {reason}"
+    row = declined_row(task.id, task.task_type, task.instruction, why)
+    row |= _layout_fields(task)
+    row["stop_reason"] = f"stopped: {row['stop_reason'].removeprefix('declined: ')}"
+    row["error"] = why
+    row["category"] = category(row)
+    return row
 
 
 def _declined(task: Task, reason: str) -> dict[str, Any]:
@@ -262,7 +274,9 @@ def run_local(
 
     ``on_row`` gets each row as its episode ends (in the order they end); the rows returned are
     in ``tasks`` order. Once ``stop`` is set, no episode starts: those under way finish and
-    their rows come back with the others.
+    their rows come back with the others. A worker process that dies (killed, out of memory, a
+    crash in a native library) costs the episode it was running, an ``execution error`` row
+    naming how it died (:func:`lost_row`); a new process takes its place and the run goes on.
     """
     rows: list[dict[str, Any] | None] = [None] * len(tasks)
 
@@ -279,21 +293,15 @@ def run_local(
                 break
             done(i, run_task(t, cfg), i + 1)
     else:
-        with ProcessPoolExecutor(max_workers=workers, initializer=_ignore_sigint) as pool:
-            futures = {pool.submit(_run_in_worker, (t, cfg)): i for i, t in enumerate(tasks)}
-            count = 0
-            try:
-                for fut in as_completed(futures):
-                    if stop is not None and stop.is_set():
-                        for other in futures:
-                            other.cancel()  # those not started yet; the running ones finish
-                    if fut.cancelled():
-                        continue
-                    count += 1
-                    done(futures[fut], fut.result(), count)
-            except BaseException:  # failed, or a second Ctrl-C: run nothing more
-                pool.shutdown(wait=False, cancel_futures=True)
-                raise
+        results = run_pool(
+            _run_in_worker,
+            [(t, cfg) for t in tasks],
+            workers,
+            initializer=_ignore_sigint,
+            stopped=None if stop is None else stop.is_set,
+        )
+        for count, (i, out) in enumerate(results, 1):
+            done(i, lost_row(tasks[i], out.reason) if isinstance(out, Lost) else out, count)
     return [r for r in rows if r is not None]
 
 

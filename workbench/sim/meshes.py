@@ -12,7 +12,10 @@ any browser mirror.
 
 from __future__ import annotations
 
+import hashlib
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import trimesh
@@ -213,12 +216,45 @@ def faces_above(mesh: trimesh.Trimesh, z: float) -> trimesh.Trimesh:
     return out
 
 
+_PYBULLET_LISTS: dict[tuple[str, bytes, bool | int], Any] = {}
+"""Every list handed to pybullet for a mesh shape, by the mesh's content.
+
+pybullet's ``createVisualShape`` and ``createCollisionShape`` with ``GEOM_MESH`` keep two
+references to the ``vertices``, ``indices`` and ``normals`` lists they are given and never release
+them, so lists made afresh for every world would stay in memory for the life of the process (3 MB
+for each floor plan room built). Handing pybullet the same lists for the same mesh bounds that to
+one copy per distinct mesh: the object and agent models, which do not change between worlds."""
+
+
+def _digest(mesh: trimesh.Trimesh) -> bytes:
+    v = np.ascontiguousarray(mesh.vertices, dtype=float)
+    f = np.ascontiguousarray(mesh.faces, dtype=np.int64)
+    h = hashlib.blake2b(digest_size=16)
+    h.update(str(v.shape).encode())
+    h.update(v.tobytes())
+    h.update(f.tobytes())
+    return h.digest()
+
+
+def _shared(kind: str, mesh: trimesh.Trimesh, option: bool | int, make: Callable[[], Any]) -> Any:
+    key = (kind, _digest(mesh), option)
+    hit = _PYBULLET_LISTS.get(key)
+    if hit is None:
+        hit = _PYBULLET_LISTS[key] = make()
+    return hit
+
+
 def render_arrays(mesh: trimesh.Trimesh, smooth: bool) -> tuple[list, list, list]:
     """Vertices, indices and normals for ``createVisualShape(GEOM_MESH)``.
 
     Flat shading duplicates vertices per face; smooth shading averages face normals per vertex
-    (computed here with numpy: trimesh's own vertex normals need scipy).
+    (computed here with numpy: trimesh's own vertex normals need scipy). The same mesh gets the
+    same lists, every time (see :data:`_PYBULLET_LISTS`): they are not to be changed.
     """
+    return _shared("render", mesh, bool(smooth), lambda: _render_arrays(mesh, smooth))
+
+
+def _render_arrays(mesh: trimesh.Trimesh, smooth: bool) -> tuple[list, list, list]:
     fn = np.asarray(mesh.face_normals)
     if smooth:
         v = np.asarray(mesh.vertices)
@@ -233,8 +269,14 @@ def render_arrays(mesh: trimesh.Trimesh, smooth: bool) -> tuple[list, list, list
 
 
 def hull_points(mesh: trimesh.Trimesh, decimals: int = 5) -> list:
-    """Unique vertices; pybullet builds the convex hull of these for collision."""
-    return np.unique(np.round(np.asarray(mesh.vertices), decimals), axis=0).tolist()
+    """Unique vertices; pybullet builds the convex hull of these for collision (the same list
+    for the same mesh, as :func:`render_arrays`)."""
+    return _shared(
+        "hull",
+        mesh,
+        int(decimals),
+        lambda: np.unique(np.round(np.asarray(mesh.vertices), decimals), axis=0).tolist(),
+    )
 
 
 __all__ = [
