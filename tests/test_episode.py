@@ -108,3 +108,34 @@ def test_static_variant_does_not_replan(run_episode) -> None:
     result, _ = run_episode(CHILLED, inject=["door_closed"], variant="static")
     assert result["replans"] == 0
     assert not result["success"]
+
+
+def test_a_subscriber_of_persisted_events_only_gets_no_motion_frames(
+    kitchen, offline_model, tmp_path, monkeypatch
+) -> None:
+    """A console's progress has no use for motion frames: the world computes none for it."""
+    from workbench.session.runner import EpisodeConfig, EpisodeRunner
+
+    runner = EpisodeRunner(
+        EpisodeConfig(instruction="Put the apple in the fridge"),
+        world=kitchen,
+        model=offline_model,
+        session_dir=tmp_path / "quiet",
+    )
+    quiet: list[str] = []
+    runner.log.subscribe(lambda e: quiet.append(e.kind), live=False)
+    assert runner.log.has_subscribers and not runner.log.wants_live
+    real_execute = kitchen.execute
+    given: list[object] = []
+
+    def execute(subgoal, on_motion=None):
+        given.append(on_motion)
+        return real_execute(subgoal, on_motion=on_motion)
+
+    monkeypatch.setattr(kitchen, "execute", execute)
+    result = runner.run()
+    assert result["steps"] and "subgoal_finished" in quiet and "motion" not in quiet
+    assert given and all(m is None for m in given), "no motion callback for nobody"
+    seen: list[str] = []
+    runner.log.subscribe(seen.append)
+    assert runner.log.wants_live

@@ -90,7 +90,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     with stdout_to_stderr():
         runner = EpisodeRunner(config, world=world, session_dir=args.out, examples=examples)
         if not args.quiet:
-            runner.log.subscribe(EpisodeProgress())
+            runner.log.subscribe(EpisodeProgress(), live=False)
         result = runner.run()
     if task is not None and task.layout is not None:
         result["alfred"] = {

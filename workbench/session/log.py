@@ -52,6 +52,17 @@ def check_new_session_dir(directory: str | Path) -> Path:
     return target
 
 
+class _PersistedOnly:
+    """A subscriber that is not handed the live-only events."""
+
+    def __init__(self, fn: Subscriber) -> None:
+        self.fn = fn
+
+    def __call__(self, event: Event) -> None:
+        if event.kind not in LIVE_ONLY:
+            self.fn(event)
+
+
 class SessionLog:
     """Writes one session's events and frames; thread-safe; never loses a written event.
 
@@ -76,8 +87,16 @@ class SessionLog:
     def has_subscribers(self) -> bool:
         return bool(self._subscribers)
 
-    def subscribe(self, fn: Subscriber) -> Callable[[], None]:
-        return self._subscribers.add(fn)
+    @property
+    def wants_live(self) -> bool:
+        """Whether a subscriber takes the live-only events (motion frames, streamed LLM text):
+        the world reports motion frames only while one does."""
+        return any(not isinstance(fn, _PersistedOnly) for fn in self._subscribers.snapshot())
+
+    def subscribe(self, fn: Subscriber, live: bool = True) -> Callable[[], None]:
+        """Hand ``fn`` every event from now on; with ``live=False`` only the persisted ones (a
+        console printing progress has no use for motion frames, which then go uncomputed)."""
+        return self._subscribers.add(fn if live else _PersistedOnly(fn))
 
     def emit(self, event: Event) -> Event:
         with self._lock:

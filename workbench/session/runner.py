@@ -178,9 +178,7 @@ class _PlannerEnv:
             SubgoalStarted(index=index, subgoal=subgoal, plan_version=plan_version, attempt=attempt)
         )
         t0 = time.perf_counter()
-        outcome = r.world.execute(
-            subgoal, on_motion=r._on_motion if r.log.has_subscribers else None
-        )
+        outcome = r.world.execute(subgoal, on_motion=r._on_motion if r.log.wants_live else None)
         if outcome.injected is not None:
             r.log.emit(FailureInjected(failure=outcome.injected))
         obs = r.world.observe()
