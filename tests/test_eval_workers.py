@@ -9,7 +9,7 @@ import signal
 import pytest
 
 from workbench.core.errors import ConfigError
-from workbench.evals.pool import Lost, exit_reason, run_pool
+from workbench.evals.pool import Lost, choose, exit_reason, run_pool
 
 
 def _square_or_die(x: int) -> int:
@@ -48,6 +48,26 @@ def test_no_item_starts_once_stopped() -> None:
     for index, _ in run_pool(_square_or_die, [0, 1, 2, 4, 6, 7], 1, stopped=lambda: bool(seen)):
         seen.append(index)
     assert seen == [0, 1], "item 1 started as item 0 ended, before the stop; none after"
+
+
+def _pid(_x: object) -> int:
+    return os.getpid()
+
+
+def _first(x: tuple[str, int]) -> str:
+    return x[0]
+
+
+def test_a_process_keeps_to_its_group_while_it_has_items_of_it() -> None:
+    pending = ["a", "b", "a", None, "c", "b"]
+    assert choose(pending, "b", {"a"}) == 1, "its own group first"
+    assert choose(pending, None, {"a"}) == 1, "else a group nobody is on"
+    assert choose(pending, None, {"a", "b"}) == 3, "an item of no group is anybody's"
+    assert choose(["a", "a"], None, {"a"}) == 0, "else help with another's group"
+    # one process: every item runs, in order
+    items = [("a", 0), ("b", 0), ("a", 1), ("b", 1)]
+    ran = [i for i, _ in run_pool(_pid, items, 1, group=_first)]
+    assert ran == [0, 2, 1, 3], "a group's items run together"
 
 
 def test_exit_reasons() -> None:

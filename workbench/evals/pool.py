@@ -13,8 +13,8 @@ from __future__ import annotations
 import contextlib
 import multiprocessing as mp
 import signal
-from collections import deque
-from collections.abc import Callable, Iterator, Sequence
+from collections import Counter
+from collections.abc import Callable, Hashable, Iterator, Sequence
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any
@@ -70,6 +70,8 @@ class _Slot:
         self.proc.start()
         child.close()
         self.index: int | None = None
+        self.group: Hashable = None
+        """The group of the last item given (see ``run_pool``'s ``group``)."""
 
     def give(self, index: int, arg: Any) -> bool:
         try:
@@ -90,6 +92,17 @@ class _Slot:
         self.conn.close()
 
 
+def choose(pending: Sequence[Hashable], mine: Hashable, others: set[Hashable]) -> int:
+    """Which of the ``pending`` items (given by their groups, in order) a process takes next:
+    the first of its own group ``mine``, else the first of a group no other process is on, else
+    the first (a process with nothing of its own left helps with the others' groups)."""
+    if mine is not None:
+        hit = next((n for n, g in enumerate(pending) if g == mine), None)
+        if hit is not None:
+            return hit
+    return next((n for n, g in enumerate(pending) if g is None or g not in others), 0)
+
+
 def run_pool(
     fn: Callable[[Any], Any],
     args: Sequence[Any],
@@ -97,6 +110,7 @@ def run_pool(
     *,
     initializer: Callable[[], None] | None = None,
     stopped: Callable[[], bool] | None = None,
+    group: Callable[[Any], Hashable] | None = None,
 ) -> Iterator[tuple[int, Any]]:
     """``fn(arg)`` for each of ``args`` in ``workers`` processes, as ``(index, result)`` pairs in
     the order they end; an item whose process died comes back as ``(index, Lost(reason))``.
@@ -104,16 +118,31 @@ def run_pool(
     An exception ``fn`` raises is raised here (the processes are ended first). Once
     ``stopped()`` is true no item starts; those under way finish and come back. ``fn`` and each
     arg are pickled to the processes, each built with ``initializer`` first.
+
+    ``group(arg)``, where given, keeps the items of one group (not ``None``) on one process while
+    it has them to run: a process takes the next item of its last item's group, else the first
+    item of a group no other process is on (items of one ALFRED trial share a world, which a
+    process keeps between them). Items still start in their order within a group.
     """
     ctx = mp.get_context()
-    todo = deque(enumerate(args))
+    todo = list(enumerate(args))
+    groups = [group(a) for a in args] if group is not None else [None] * len(args)
+    left = Counter(groups)
     slots = [_Slot(ctx, fn, initializer) for _ in range(min(workers, len(args)))]
+
+    def pick(k: int) -> int:
+        mine = slots[k].group
+        others = {s.group for j, s in enumerate(slots) if j != k}
+        return choose([groups[i] for i, _ in todo], mine if left[mine] else None, others)
 
     def feed(k: int) -> None:
         while todo and not (stopped is not None and stopped()):
-            index, arg = todo[0]
+            n = pick(k)
+            index, arg = todo[n]
             if slots[k].give(index, arg):
-                todo.popleft()
+                del todo[n]
+                slots[k].group = groups[index]
+                left[groups[index]] -= 1
                 return
             slots[k].close()  # died while idle: nothing of it is lost
             slots[k] = _Slot(ctx, fn, initializer)
@@ -160,4 +189,4 @@ def run_pool(
             slot.close()
 
 
-__all__ = ["Lost", "exit_reason", "run_pool"]
+__all__ = ["Lost", "choose", "exit_reason", "run_pool"]

@@ -257,6 +257,15 @@ def _run_in_worker(args: tuple[Task, SuiteEvalConfig]) -> dict[str, Any]:
     return run_task(*args)
 
 
+def _world_group(args: tuple[Task, SuiteEvalConfig]) -> str | None:
+    """The episodes that share a world, kept on one worker: the annotations of one ALFRED trial
+    (``...#0``, ``...#1``) start in the same room."""
+    task = args[0]
+    if task.layout is None:
+        return None
+    return task.id.rpartition("#")[0] or None
+
+
 def _ignore_sigint() -> None:
     """A worker leaves Ctrl-C to the evaluation's own process, which stops it in order."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -277,6 +286,7 @@ def run_local(
     their rows come back with the others. A worker process that dies (killed, out of memory, a
     crash in a native library) costs the episode it was running, an ``execution error`` row
     naming how it died (:func:`lost_row`); a new process takes its place and the run goes on.
+    The annotations of one ALFRED trial run on one worker, which keeps their room's world.
     """
     rows: list[dict[str, Any] | None] = [None] * len(tasks)
 
@@ -299,6 +309,7 @@ def run_local(
             workers,
             initializer=_ignore_sigint,
             stopped=None if stop is None else stop.is_set,
+            group=_world_group,
         )
         for count, (i, out) in enumerate(results, 1):
             done(i, lost_row(tasks[i], out.reason) if isinstance(out, Lost) else out, count)
