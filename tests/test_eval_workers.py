@@ -26,7 +26,12 @@ def _raise_on_two(x: int) -> int:
     return x
 
 
+def _children() -> set[int | None]:
+    return {c.pid for c in mp.active_children()}
+
+
 def test_a_dead_process_loses_its_item_and_the_others_run() -> None:
+    before = _children()
     out = dict(run_pool(_square_or_die, list(range(8)), 2))
     assert sorted(out) == list(range(8))
     assert out[3] == Lost("was killed by SIGKILL (out of memory, or killed)")
@@ -34,13 +39,14 @@ def test_a_dead_process_loses_its_item_and_the_others_run() -> None:
     assert {k: v for k, v in out.items() if k not in (3, 5)} == {
         k: k * k for k in range(8) if k not in (3, 5)
     }
-    assert not mp.active_children(), "every process ended with the run"
+    assert _children() <= before, "every process ended with the run"
 
 
 def test_an_error_raised_by_the_function_stops_the_run_and_its_processes() -> None:
+    before = _children()
     with pytest.raises(ConfigError, match="two is not allowed"):
         list(run_pool(_raise_on_two, list(range(6)), 2))
-    assert not mp.active_children()
+    assert _children() <= before
 
 
 def test_no_item_starts_once_stopped() -> None:
@@ -82,10 +88,11 @@ def test_a_worker_killed_mid_run_costs_one_episode() -> None:
 
     tasks = suite_tasks("kitchen-v1")[::35]
     killed: list[int] = []
+    before = {c.pid for c in mp.active_children()}
 
     def on_row(row: dict) -> None:
         if not killed:  # both workers are under way: the next episode started before this row
-            victim = mp.active_children()[0]
+            victim = next(c for c in mp.active_children() if c.pid not in before)
             assert victim.pid is not None
             os.kill(victim.pid, signal.SIGKILL)
             killed.append(victim.pid)
@@ -97,4 +104,4 @@ def test_a_worker_killed_mid_run_costs_one_episode() -> None:
     assert lost[0]["category"] == "execution error"
     assert "SIGKILL" in lost[0]["stop_reason"] and lost[0]["id"] in lost[0]["stop_reason"]
     assert all(r["steps"] > 0 for r in rows if r is not lost[0]), "the others ran"
-    assert not mp.active_children()
+    assert {c.pid for c in mp.active_children()} <= before, "the workers ended with the run"
