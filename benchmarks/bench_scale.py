@@ -41,6 +41,16 @@ def rss_mb(pid: int) -> float:
     return 0.0
 
 
+def cpu_s(pid: int) -> float:
+    """CPU time (user and system, s) process ``pid`` has used, 0 when it has ended."""
+    try:
+        with open(f"/proc/{pid}/stat", encoding="utf-8") as f:
+            fields = f.read().rpartition(")")[2].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def worker_pids(workers: int) -> list[int]:
     """The processes running episodes: this one alone, or the pool's."""
     if workers <= 1:
@@ -52,16 +62,21 @@ def load() -> str:
     return " ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
-def run(records: list, workers: int) -> tuple[dict[str, Any], list[float], float]:
-    """The report, the workers' summed RSS after each episode, and the wall time."""
+def run(records: list, workers: int) -> tuple[dict[str, Any], list[float], float, float]:
+    """The report, the workers' summed RSS after each episode, the wall time and the CPU time
+    the workers used (less noisy than the wall time on a shared machine)."""
     memory: list[float] = []
+    cpu: dict[int, float] = {}
+    start = cpu_s(os.getpid()) if workers <= 1 else 0.0
 
     def on_row(_row: dict[str, Any]) -> None:
-        memory.append(sum(rss_mb(pid) for pid in worker_pids(workers)))
+        pids = worker_pids(workers)
+        memory.append(sum(rss_mb(pid) for pid in pids))
+        cpu.update({pid: cpu_s(pid) for pid in pids})
 
     t = time.perf_counter()
     report = evaluate_alfred(records, SuiteEvalConfig(suite="alfred"), workers, on_row=on_row)
-    return report, memory, time.perf_counter() - t
+    return report, memory, time.perf_counter() - t, sum(cpu.values()) - start
 
 
 def growth(memory: list[float], workers: int) -> float | None:
@@ -94,10 +109,11 @@ def main() -> None:
         for n in args.episodes:
             for w in args.workers:
                 before = load()
-                report, memory, dt = run(sample(records, n), w)
+                report, memory, dt, cpu = run(sample(records, n), w)
                 g = growth(memory, w)
                 print(
-                    f"  {n:4d} episodes, workers={w}: {dt:7.1f} s, {n / dt:5.2f} records/s; "
+                    f"  {n:4d} episodes, workers={w}: {dt:7.1f} s, {n / dt:5.2f} records/s, "
+                    f"{cpu / n:.2f} CPU s/record; "
                     f"worker RSS {memory[0]:6.0f} -> {memory[-1]:6.0f} MB, "
                     + (
                         f"{g:+.3f} MB/episode after {WARM_UP} per worker "
@@ -110,9 +126,9 @@ def main() -> None:
                 save(report, args.save, f"alfred-{n}-w{w}.json")
     if "full" in args.parts:
         before = load()
-        report, memory, dt = run(records, 2)
+        report, memory, dt, cpu = run(records, 2)
         print(
-            f"  all {len(records)} records, workers=2: {dt:6.1f} s "
+            f"  all {len(records)} records, workers=2: {dt:6.1f} s, {cpu / len(records):.2f} CPU s/record "
             f"({'ok' if dt < 300 else 'MISSED'}: target < 300 s), {len(records) / dt:.2f} records/s; "
             f"SR {report['sr']:.4f} GC {report['gc']:.4f}; worker RSS at the end {memory[-1]:.0f} MB; "
             f"load {before} -> {load()}"
