@@ -88,6 +88,17 @@ def growth(memory: list[float], workers: int) -> float | None:
     return (memory[-1] - memory[start]) / (len(memory) - 1 - start)
 
 
+def trace(memory: list[float]) -> str:
+    """The summed RSS at a few points of the run, and the growth per episode over its second
+    half: a one-off step (the sentence-embedding runtime loaded by the first record that needs
+    it, a bigger room than any before) shows in the points and not in that slope."""
+    points = sorted({k for k in (0, 19, 99, 199, 299, len(memory) - 1) if k < len(memory)})
+    half = len(memory) // 2
+    tail = (memory[-1] - memory[half]) / (len(memory) - 1 - half) if len(memory) > 3 else 0.0
+    at = ", ".join(f"{memory[k]:.0f}@{k + 1}" for k in points)
+    return f"RSS MB {at}; second half {tail:+.3f} MB/episode"
+
+
 def save(report: dict[str, Any], directory: str | None, name: str) -> None:
     if directory:
         Path(directory).mkdir(parents=True, exist_ok=True)
@@ -121,6 +132,7 @@ def main() -> None:
                         if g is not None
                         else f"(growth needs more than {WARM_UP * w + 1} episodes)"
                     )
+                    + f"; {trace(memory)}"
                     + f"; SR {report['sr']:.3f} GC {report['gc']:.3f}; load {before} -> {load()}"
                 )
                 save(report, args.save, f"alfred-{n}-w{w}.json")
@@ -130,7 +142,7 @@ def main() -> None:
         print(
             f"  all {len(records)} records, workers=2: {dt:6.1f} s, {cpu / len(records):.2f} CPU s/record "
             f"({'ok' if dt < 300 else 'MISSED'}: target < 300 s), {len(records) / dt:.2f} records/s; "
-            f"SR {report['sr']:.4f} GC {report['gc']:.4f}; worker RSS at the end {memory[-1]:.0f} MB; "
+            f"SR {report['sr']:.4f} GC {report['gc']:.4f}; {trace(memory)}; "
             f"load {before} -> {load()}"
         )
         save(report, args.save, f"alfred-{len(records)}-w2.json")
