@@ -14,7 +14,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from _timing import timed
 
 from workbench.console import stdout_to_stderr
