@@ -291,8 +291,8 @@ def test_one_real_record_of_each_room_closed_loop(room: str) -> None:
     assert row["gc_satisfied"] == row["gc_total"] >= 1
     g = task.goal
     target = g.object_target + ("Sliced" if g.object_sliced else "")
-    where = {o["type"]: o.get("parent") for o in row["final_state"]}
-    assert where.get(target) == (g.mrecep_target or g.parent_target)
+    where = {o.get("parent") for o in row["final_state"] if o["type"] == target}
+    assert (g.mrecep_target or g.parent_target) in where  # one of the pieces, for a slice
 
 
 @needs_data

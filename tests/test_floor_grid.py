@@ -66,8 +66,9 @@ def test_a_route_is_the_fewest_moves_and_quarter_turns(worlds) -> None:
     manhattan = np.abs(fg.points[goal] - fg.points[start]).sum() / 0.25
     assert moves >= round(manhattan)
     wps = fg.waypoints(cells)
-    assert np.allclose(wps[-1], fg.points[goal])
-    turns_taken = len(wps) - 1
+    assert len(wps) == moves and np.allclose(wps[-1], fg.points[goal])
+    steps = np.diff(np.array([fg.points[start], *wps]), axis=0)
+    turns_taken = int(np.sum(np.any(np.abs(np.diff(steps, axis=0)) > 1e-9, axis=1)))
     assert turns_taken <= 4  # no zig-zag: every turn costs an action
 
 

@@ -246,6 +246,8 @@ class WorkbenchApp:
             return
         self.counts[kind] += 1
         if kind == "status":
+            if it.status == Status.IDLE:  # reset: the next walk starts a new path
+                self.scene_view.clear_trail()
             self.run_panel.show_status(it.status, it.detail)
             if it.status in ENDED or it.status == Status.IDLE:
                 self.sessions.refresh()

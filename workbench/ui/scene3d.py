@@ -131,7 +131,7 @@ class SceneView:
         call, which matters with a software renderer). Doors, drawers, indicators, objects and
         the agent keep a frame each, so motion events can move them.
         """
-        self._clear_trail()
+        self.clear_trail()
         for link in self._links.values():
             if link.frame is not None:
                 link.frame.remove()
@@ -379,19 +379,18 @@ class SceneView:
     TRAIL_STEP = 0.1
     """The walked path is drawn as it grows by this much (metres)."""
 
-    def _clear_trail(self) -> None:
+    def clear_trail(self) -> None:
+        """Forget the walked path (a new scene, or a reset that starts another episode)."""
         self.trail = []
         if self._trail_handle is not None:
             self._trail_handle.remove()
             self._trail_handle = None
 
     def _extend_trail(self, p: np.ndarray) -> None:
-        """The agent's path since the scene loaded, as a line on the floor."""
+        """The agent's path since the scene loaded or was reset, as a line on the floor."""
         point = (float(p[0]), float(p[1]), 0.02)
         if self.trail and math.dist(self.trail[-1][:2], point[:2]) < self.TRAIL_STEP:
             return
-        if self.trail and math.dist(self.trail[-1][:2], point[:2]) > 1.0:
-            self._clear_trail()  # a reset put the agent back at its start
         self.trail.append(point)
         if len(self.trail) < 2:
             return

@@ -223,16 +223,9 @@ class FloorGrid:
         return None
 
     def waypoints(self, cells: list[int]) -> list[np.ndarray]:
-        """The corners of a route (and its end): straight runs are walked in one go."""
-        pts = [self.points[k] for k in cells]
-        out: list[np.ndarray] = []
-        for m in range(1, len(pts)):
-            if m + 1 < len(pts):
-                a, b = pts[m] - pts[m - 1], pts[m + 1] - pts[m]
-                if abs(a[0] * b[1] - a[1] * b[0]) < 1e-9 and a @ b > 0:
-                    continue
-            out.append(pts[m].copy())
-        return out
+        """Every cell of a route after the first (the path drawn follows the grid; between
+        cells of one heading the agent walks on without turning)."""
+        return [self.points[k].copy() for k in cells[1:]]
 
 
 __all__ = ["FloorGrid", "polygon_distance"]

@@ -83,8 +83,7 @@ AGENT_HEIGHT = 1.4
 
 CLEAR = 0.27
 """How near a piece may come to a reachable cell: the agent's radius (0.2) and what handles and
-fronts stick out (0.07), since
-in AI2-THOR nothing stands where its agent can stand."""
+fronts stick out (0.07), since in AI2-THOR nothing stands where its agent can stand."""
 
 _ID = re.compile(r"^([A-Za-z]+)\|([-+]?[0-9.]+)\|([-+]?[0-9.]+)\|([-+]?[0-9.]+)(?:\|(\w+))?$")
 
