@@ -20,7 +20,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from workbench.sim.household.navigation import GoalRequest, standing_cost
+from workbench.sim.household.navigation import GoalRequest, articulation_key, standing_cost
 from workbench.sim.household.scene import KitchenScene
 
 MARGIN = 0.005
@@ -74,34 +74,27 @@ class FloorGrid:
 
     # ------------------------------------------------------------------ usability
 
-    def _key(self) -> tuple:
-        sc = self.scene
-        return tuple(
-            round(sc.joint_position(fid), 2)
-            for fid, f in sorted(sc.furniture.items())
-            if f.joint is not None
-        )
-
     def _clearance(self, points: np.ndarray) -> np.ndarray:
+        """Each point's distance to the nearest colliding part below the agent's head."""
         sc = self.scene
         head = sc.spec.agent.height
         d = np.full(len(points), np.inf)
         for fid in sc.furniture:
             for corners, z0, _ in sc.part_boxes(fid):
-                if z0 >= head:
-                    continue
-                d = np.minimum(d, polygon_distance(points, corners))
+                if z0 < head:
+                    d = np.minimum(d, polygon_distance(points, corners))
         return d
 
     def usable(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(cell usable, edge usable (n, 4), component label or -1)`` for the current door
         and drawer positions."""
-        key = self._key()
+        key = articulation_key(self.scene)
         hit = self._cache.get(key)
         if hit is None:
             r = self.scene.spec.agent.radius + MARGIN
-            ok = self._clearance(self.points) >= r
-            mid_ok = (self._clearance(self._mids) >= r).reshape(-1, 4)
+            n = len(self.points)
+            clear = self._clearance(np.concatenate([self.points, self._mids])) >= r
+            ok, mid_ok = clear[:n], clear[n:].reshape(-1, 4)
             nb = self.neighbours
             edge = (nb >= 0) & mid_ok & ok[:, None] & ok[np.maximum(nb, 0)]
             labels = np.full(len(self.points), -1, dtype=int)

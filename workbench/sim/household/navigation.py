@@ -45,6 +45,15 @@ class GoalRequest:
     """Largest such distance from which it shows over a rim in front of it (a drawer's front)."""
 
 
+def articulation_key(scene: KitchenScene) -> tuple:
+    """Every door's and drawer's position (to cache what depends on them)."""
+    return tuple(
+        round(scene.joint_position(fid), 2)
+        for fid, f in sorted(scene.furniture.items())
+        if f.joint is not None
+    )
+
+
 def standing_cost(
     points: np.ndarray, req: GoalRequest, camera_h: float, here: np.ndarray
 ) -> np.ndarray:
@@ -107,16 +116,9 @@ class NavGrid:
     def _inflate(self, mask: np.ndarray) -> np.ndarray:
         return cv2.dilate(mask, self.kernel) > 0
 
-    def _key(self) -> tuple:
-        return tuple(
-            round(self.scene.joint_position(fid), 2)
-            for fid, f in sorted(self.scene.furniture.items())
-            if f.joint is not None
-        )
-
     def free(self) -> tuple[np.ndarray, np.ndarray]:
         """(free mask, connected-component labels) for the current door/drawer positions."""
-        key = self._key()
+        key = articulation_key(self.scene)
         hit = self._cache.get(key)
         if hit is None:
             polys = []
