@@ -98,32 +98,57 @@ def _changed(a: np.ndarray, b: np.ndarray) -> int:
     return int((np.abs(a - b).sum(axis=-1) > 40).sum())
 
 
+def _blank(pixels: np.ndarray) -> bool:
+    """A canvas that has drawn nothing (or lost its WebGL context) is one colour."""
+    return int(pixels.std(axis=(0, 1)).max()) < 3
+
+
+def _start_and_end(page: Any, duration: float) -> tuple[np.ndarray, np.ndarray]:
+    """The 3D view near the start and near the end of playback, each seek confirmed in the
+    time box and rendered (not blank)."""
+    frames = []
+    for t in (0.3, duration - 0.5):
+        pixels = _seek(page, t)
+        assert abs(float(page.locator(TIME_INPUT).input_value()) - t) < 0.6, (
+            f"the time box did not take {t:.1f}"
+        )
+        frames.append(pixels)
+    return frames[0], frames[1]
+
+
 def test_served_replay_plays_and_the_scene_moves(browser: Any, static_url: str, replay: Path):
     duration = json.loads((replay / "replay.json").read_text())["duration_s"]
-    page, logs = _open(browser, f"{static_url}/index.html")
-    try:
-        seen = set()
-        end = time.monotonic() + 30
-        while len(seen) < 3 and time.monotonic() < end:
-            seen.add(page.locator(TIME_INPUT).input_value())
-            time.sleep(0.3)
-        assert len(seen) >= 3, f"the playback time did not advance: {seen}"
-        # viser's notifications (the "software WebGL" warning) sit over the canvas: hide them
-        page.add_style_tag(
-            content=".mantine-Notifications-root, .mantine-Notification-root "
-            "{ display: none !important; }"
-        )
-        start = _seek(page, 0.3)
-        finish = _seek(page, duration - 0.5)
-        page.screenshot(path=str(replay.parent / "replay-end.png"))
-        moved = _changed(start, finish)
+    moved_each: list[int] = []
+    # a machine loaded by the rest of the suite sometimes leaves software WebGL a frame behind
+    # (both seeks show the same picture); a fresh page is tried, up to three in all
+    for _attempt in range(3):
+        page, logs = _open(browser, f"{static_url}/index.html")
+        try:
+            seen = set()
+            end = time.monotonic() + 30
+            while len(seen) < 3 and time.monotonic() < end:
+                seen.add(page.locator(TIME_INPUT).input_value())
+                time.sleep(0.3)
+            assert len(seen) >= 3, f"the playback time did not advance: {seen}"
+            assert any("Embedded data loaded" in line for line in logs), logs
+            # viser's notifications (the "software WebGL" warning) sit over the canvas
+            page.add_style_tag(
+                content=".mantine-Notifications-root, .mantine-Notification-root "
+                "{ display: none !important; }"
+            )
+            start, finish = _start_and_end(page, duration)
+            page.screenshot(path=str(replay.parent / "replay-end.png"))
+        finally:
+            page.close()
+        if _blank(start) or _blank(finish):
+            moved_each.append(-1)
+            continue
         # the scene at its end (the apple on the table, the agent beside it) is not its start;
-        # two seeks to one moment do not always render alike late in a long test session, so
         # the recorded poses themselves are checked in tests/test_replay3d.py
-        assert moved > 1000, moved
-        assert any("Embedded data loaded" in line for line in logs), logs
-    finally:
-        page.close()
+        moved_each.append(_changed(start, finish))
+        if moved_each[-1] > 1000:
+            break
+    assert moved_each[-1] > 1000, f"pixels changed between start and end, per page: {moved_each}"
 
 
 def test_the_replay_opens_from_disk(browser: Any, replay: Path) -> None:
