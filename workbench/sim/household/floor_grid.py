@@ -71,19 +71,33 @@ class FloorGrid:
         self._mids = np.array(mids).reshape(-1, 2)
         self._cache: dict[tuple, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._sweeps: dict[str, np.ndarray] = {}
+        self._pieces: dict[tuple[str, float | None], np.ndarray] = {}
 
     # ------------------------------------------------------------------ usability
 
-    def _clearance(self, points: np.ndarray) -> np.ndarray:
-        """Each point's distance to the nearest colliding part below the agent's head."""
+    def _piece_blocks(self, fid: str, points: np.ndarray, r: float) -> np.ndarray:
+        """Which of ``points`` come nearer than ``r`` to a colliding part of furniture ``fid``
+        below the agent's head (cached per piece and its door's or drawer's position: a piece
+        that did not move is not measured again)."""
         sc = self.scene
-        head = sc.spec.agent.height
-        d = np.full(len(points), np.inf)
-        for fid in sc.furniture:
+        joint = round(sc.joint_position(fid), 2) if sc.furniture[fid].joint is not None else None
+        key = (fid, joint)
+        hit = self._pieces.get(key)
+        if hit is None:
+            head = sc.spec.agent.height
+            hit = np.zeros(len(points), dtype=bool)
             for corners, z0, _ in sc.part_boxes(fid):
-                if z0 < head:
-                    d = np.minimum(d, polygon_distance(points, corners))
-        return d
+                if z0 >= head:
+                    continue
+                lo, hi = corners.min(axis=0) - r, corners.max(axis=0) + r
+                near = np.nonzero(np.all((points >= lo) & (points <= hi), axis=1))[0]
+                if len(near):
+                    hit[near] |= polygon_distance(points[near], corners) < r
+            if joint is not None and sum(1 for k in self._pieces if k[0] == fid) > 8:
+                for k in [k for k in self._pieces if k[0] == fid]:
+                    del self._pieces[k]
+            self._pieces[key] = hit
+        return hit
 
     def usable(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(cell usable, edge usable (n, 4), component label or -1)`` for the current door
@@ -93,7 +107,10 @@ class FloorGrid:
         if hit is None:
             r = self.scene.spec.agent.radius + MARGIN
             n = len(self.points)
-            clear = self._clearance(np.concatenate([self.points, self._mids])) >= r
+            points = np.concatenate([self.points, self._mids])
+            clear = np.ones(len(points), dtype=bool)
+            for fid in self.scene.furniture:
+                clear &= ~self._piece_blocks(fid, points, r)
             ok, mid_ok = clear[:n], clear[n:].reshape(-1, 4)
             nb = self.neighbours
             edge = (nb >= 0) & mid_ok & ok[:, None] & ok[np.maximum(nb, 0)]

@@ -161,6 +161,7 @@ class KitchenScene:
         with tempfile.TemporaryDirectory(prefix="workbench-urdf-") as tmp:
             for i, f in enumerate(spec.furniture):
                 self._build_furniture(i, f, Path(tmp))
+        self._unpair_furniture()
         self._compute_blockers()
         self._shapes: dict[tuple[str, int], tuple[int, int]] = {}
         self._accents: dict[str, list[int]] = {}
@@ -210,6 +211,24 @@ class KitchenScene:
             slab([t / 2, d / 2 + t, h / 2], [w + t / 2, d / 2, h / 2], room.wall_color),
         ]
         self.static_bodies = [self.floor, *self.walls]
+
+    def _unpair_furniture(self) -> None:
+        """Furniture never collides with other furniture: a door or drawer that brushes the
+        piece beside it would otherwise be pushed back by its motor at every physics step
+        (hundreds of contacts in a full kitchen, most of a step's cost), and a swing ends at
+        its target either way. Objects still meet every part."""
+        c = self.client
+        pieces = [(f.body, [-1, *range(c.getNumJoints(f.body))]) for f in self.furniture.values()]
+        for i, (a, links_a) in enumerate(pieces):
+            moving_a = links_a[1:]
+            for b, links_b in pieces[i + 1 :]:
+                moving_b = links_b[1:]
+                if not moving_a and not moving_b:
+                    continue
+                for la in links_a:
+                    for lb in links_b:
+                        if la >= 0 or lb >= 0:
+                            c.setCollisionFilterPair(a, b, la, lb, 0)
 
     def _build_furniture(self, index: int, f: FurnitureSpec, tmp: Path) -> None:
         c = self.client
