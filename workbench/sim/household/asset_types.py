@@ -10,6 +10,7 @@ them without importing each other.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -55,7 +56,7 @@ class ObjectAsset:
     """Parts in colours of their own (buttons, a label, a lid), one mesh per colour, in this
     body's frame. They keep their colour when the type's colour is overridden or tinted."""
 
-    @property
+    @functools.cached_property
     def shape(self) -> trimesh.Trimesh:
         """The whole object (``mesh`` and its accents): what collides, and what its bounds are."""
         if not self.accents:

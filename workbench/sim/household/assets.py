@@ -12,7 +12,6 @@ are built in :mod:`workbench.sim.household.assets_home` and
 
 from __future__ import annotations
 
-import copy
 import math
 from collections.abc import Callable
 
@@ -283,16 +282,17 @@ _BUILT: dict[str, ObjectAsset] = {}
 
 
 def build_object_asset(type_: str) -> ObjectAsset:
-    """A fresh asset for a type (raises ``KeyError`` for a type without a builder).
+    """The asset of a type (raises ``KeyError`` for a type without a builder).
 
-    Each type is built once per process and handed out as a copy (a tenth of the cost), so
-    that the worlds of an evaluation, one per record's room, do not rebuild their meshes."""
+    Each type is built once per process and shared, so that the worlds of an evaluation, one
+    per record's room, do not rebuild (or copy) their meshes: an asset is read, never changed
+    (a colour of one object's own goes on its body, not into the asset)."""
     if type_ not in _BUILT:
         asset = OBJECT_BUILDERS[type_]()
         if rules.is_sliceable(type_) and len(asset.pieces) != 3:
             raise AssertionError(f"{type_} must come with 3 pieces")
         _BUILT[type_] = asset
-    return copy.deepcopy(_BUILT[type_])
+    return _BUILT[type_]
 
 
 def agent_mesh(radius: float, height: float, camera_height: float) -> trimesh.Trimesh:

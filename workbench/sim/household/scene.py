@@ -194,21 +194,44 @@ class KitchenScene:
         c, room = self.client, self.spec.room
         w, d, h = room.width, room.depth, room.wall_height
 
-        def slab(half, pos, rgb) -> int:
+        def slab(half, pos, rgb, face: tuple[int, int]) -> int:
+            """A box that collides whole but is drawn as its one face toward the room
+            (``face``: axis and side): the camera never sees the others, and the software
+            renderer pays for every triangle over its whole extent on screen."""
+            axis, side = face
+            u, v = [k for k in range(3) if k != axis]
+            corners = []
+            for a, b in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                q = [0.0, 0.0, 0.0]
+                q[axis], q[u], q[v] = side * half[axis], a * half[u], b * half[v]
+                corners.append(q)
+            normal = [0.0, 0.0, 0.0]
+            normal[axis] = float(side)
+            # counter-clockwise seen from the side the face looks to
+            edges = np.subtract(corners[1], corners[0]), np.subtract(corners[2], corners[0])
+            ccw = float(np.dot(np.cross(*edges), normal)) > 0
+            order = [0, 1, 2, 0, 2, 3] if ccw else [0, 2, 1, 0, 3, 2]
+            visual = c.createVisualShape(
+                p.GEOM_MESH,
+                vertices=corners,
+                indices=order,
+                normals=[normal] * 4,
+                rgbaColor=meshes.rgba(rgb),
+            )
             return c.createMultiBody(
                 0.0,
                 c.createCollisionShape(p.GEOM_BOX, halfExtents=half),
-                c.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=meshes.rgba(rgb)),
+                visual,
                 basePosition=pos,
             )
 
         t = 0.05
-        self.floor = slab([w / 2 + t, d / 2 + t, t], [w / 2, d / 2, -t], room.floor_color)
+        self.floor = slab([w / 2 + t, d / 2 + t, t], [w / 2, d / 2, -t], room.floor_color, (2, 1))
         self.walls = [
-            slab([w / 2 + t, t / 2, h / 2], [w / 2, -t / 2, h / 2], room.wall_color),
-            slab([w / 2 + t, t / 2, h / 2], [w / 2, d + t / 2, h / 2], room.wall_color),
-            slab([t / 2, d / 2 + t, h / 2], [-t / 2, d / 2, h / 2], room.wall_color),
-            slab([t / 2, d / 2 + t, h / 2], [w + t / 2, d / 2, h / 2], room.wall_color),
+            slab([w / 2 + t, t / 2, h / 2], [w / 2, -t / 2, h / 2], room.wall_color, (1, 1)),
+            slab([w / 2 + t, t / 2, h / 2], [w / 2, d + t / 2, h / 2], room.wall_color, (1, -1)),
+            slab([t / 2, d / 2 + t, h / 2], [-t / 2, d / 2, h / 2], room.wall_color, (0, 1)),
+            slab([t / 2, d / 2 + t, h / 2], [w + t / 2, d / 2, h / 2], room.wall_color, (0, -1)),
         ]
         self.static_bodies = [self.floor, *self.walls]
 
@@ -284,6 +307,11 @@ class KitchenScene:
         """Other furniture standing on a base-link region (or reaching into the space just above
         it, or a door sweeping over it) blocks that part of it."""
         boxes = {fid: self.part_boxes(fid) for fid in self.furniture}
+        extent = {}  # each piece's reach on the floor, parts and door sweeps together
+        for fid, parts in boxes.items():
+            pts = [corners for corners, _, _ in parts] + list(self.furniture[fid].sweeps)
+            pts = np.concatenate(pts) if pts else np.zeros((1, 2))
+            extent[fid] = (pts.min(axis=0), pts.max(axis=0))
         for fur in self.furniture.values():
             for reg in fur.regions:
                 if reg.link != -1:
@@ -292,8 +320,14 @@ class KitchenScene:
                 top = z + (reg.clearance if reg.clearance is not None else 0.35)
                 origin = fur.to_world(reg.center)
                 inv = rot2(fur.yaw).T
+                reach = math.hypot(reg.size[0], reg.size[1]) / 2
                 for other, parts in boxes.items():
-                    if other == fur.id:
+                    lo, hi = extent[other]
+                    if (
+                        other == fur.id
+                        or np.any(lo > origin[:2] + reach)
+                        or np.any(hi < origin[:2] - reach)
+                    ):
                         continue
                     polys = [corners for corners, z0, z1 in parts if z1 > z + 0.005 and z0 < top]
                     ofur = self.furniture[other]
