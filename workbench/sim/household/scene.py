@@ -157,7 +157,6 @@ class KitchenScene:
         self.objects: dict[str, ObjectInfo] = {}
         self.body_instance: dict[int, str] = {}
         self.static_bodies: list[int] = []
-        self._build_room()
         with tempfile.TemporaryDirectory(prefix="workbench-urdf-") as tmp:
             for i, f in enumerate(spec.furniture):
                 self._build_furniture(i, f, Path(tmp))
@@ -185,7 +184,11 @@ class KitchenScene:
             ),
             basePosition=[0, 0, 0],
         )
-        self.instance_ids, self.body_lut = instance_lut(self.body_instance, self.agent_body + 2)
+        # the room's floor and walls last: the software renderer draws bodies in the order they
+        # were made, and what stands in front of the walls, drawn first, spares it shading them
+        self._build_room()
+        last = max(self.agent_body, *self.static_bodies)
+        self.instance_ids, self.body_lut = instance_lut(self.body_instance, last + 2)
         self.pristine = c.saveState()
 
     # ------------------------------------------------------------------ build
