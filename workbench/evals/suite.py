@@ -13,6 +13,7 @@ them in this process or a local process pool when it is given none.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import signal
 import tempfile
@@ -69,11 +70,29 @@ class Executor(Protocol):
 _WORKER: dict[str, Any] = {}
 
 
+def _warm_meaning() -> None:
+    """Load the offline reasoner's sentence-embedding model in the background as the worker
+    starts, so that its one step in memory (about 200 MB) comes before the first episodes,
+    not whenever a record first describes a thing; a failure to load is left to the reading
+    that needs it, which says why."""
+    from workbench.language import embedding
+
+    def load() -> None:
+        with contextlib.suppress(Exception):
+            embedding.shared_embedder()
+
+    if embedding.runtime() is not None:
+        threading.Thread(target=load, name="meaning-warm-up", daemon=True).start()
+
+
 def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
     from workbench.session.runner import ModelConfig, build_model
 
     if "model" not in _WORKER:
-        _WORKER["model"] = build_model(ModelConfig(**(cfg.model or {})))
+        model_cfg = ModelConfig(**(cfg.model or {}))
+        _WORKER["model"] = build_model(model_cfg)
+        if model_cfg.provider == "offline":
+            _warm_meaning()
     if "examples" not in _WORKER:
         from workbench.evals.plans import make_examples
 
