@@ -335,3 +335,33 @@ def test_expert_recovers_a_hidden_target(w: KitchenWorld) -> None:
         "Pickup(Mug)",
         "Close(Cabinet)",
     ]
+
+
+def test_open_opens_a_closed_one_when_the_nearest_is_open(w: KitchenWorld) -> None:
+    first = ok(w, "Open", "Cabinet").instance
+    second = ok(w, "Open", "Cabinet").instance  # from where the first was opened
+    assert second != first
+    assert w.state.furniture[first].open and w.state.furniture[second].open
+    for _ in range(2):  # the kitchen has four
+        ok(w, "Open", "Cabinet")
+    expect(w, R.ALREADY_OPEN, "Open", "Cabinet")  # only when every one is open
+
+
+def test_open_while_holding_something_opens_one_with_room_for_it(w: KitchenWorld) -> None:
+    ok(w, "Pickup", "Mug")
+    nearest = ok(w, "Open", "Cabinet").instance
+    ok(w, "Close", "Cabinet")
+    mug = w.state.held
+    # fill the nearest cabinet so that the mug no longer fits
+    fillers = [o for o in sorted(w.state.objects) if o != mug and w.state.objects[o].active]
+    for oid in fillers:
+        if not w.controller.has_room(nearest, mug):
+            break
+        try:
+            w.place_object(oid, nearest)
+        except Exception:
+            continue
+    assert not w.controller.has_room(nearest, mug)
+    opened = ok(w, "Open", "Cabinet").instance
+    assert opened != nearest and w.controller.has_room(opened, mug)
+    assert ok(w, "Put", "Mug", "Cabinet").instance == opened

@@ -340,12 +340,19 @@ class Controller(SceneQueries):
         self, sg: Subgoal, on_motion, hooks, *, clear_of_door: bool
     ) -> tuple[str, Mover, Outcome | None]:
         """Walk to face the nearest instance of the subgoal's furniture type (Open, Close,
-        Toggle; a Close the nearest *open* one, if any is; an Open, while holding something of a
-        kind put into one of them before, that one) and check it is at hand; ``clear_of_door``:
-        stand outside its door's sweep."""
+        Toggle; a Close the nearest *open* one, if any is; an Open the nearest *closed* one, if
+        any is, and while holding something one with room for it, if any has: while holding
+        something of a kind put into one of them before, that one) and check it is at hand;
+        ``clear_of_door``: stand outside its door's sweep."""
         cands = self.furniture_of(sg.object)
         if sg.action == "Close":
             cands = [f for f in cands if self.state.furniture[f].open] or cands
+        if sg.action == "Open":
+            # open one that is closed; holding something, one with room for it if any has
+            shut = [f for f in cands if not self.state.furniture[f].open]
+            held = self.state.held
+            roomy = [f for f in shut if held is not None and self.has_room(f, held)]
+            cands = roomy or shut or cands
         before = self.went_into_before(self.state.held)
         if sg.action == "Open" and before in cands and not self.state.furniture[before].open:
             cands = [before]  # the one the held object's kind went into before (Pick Two)
