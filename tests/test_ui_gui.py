@@ -92,14 +92,14 @@ def test_the_goal_read_is_shown_before_run_and_an_edit_judges_the_episode(
     panel = app.run_panel
     plan(app, "Put the thing you use to flip pancakes in a drawer.")
     wait_for(lambda: panel.goal_field.value == "Spatula in Drawer", what="the goal shown")
-    assert "goal from the planner" in panel.goal_note.content
+    assert "goal from the planner's reading" in panel.goal_note.content
     # the person disagrees: the spatula belongs in the sink; Run confirms their goal
     panel.goal_field.value = "Spatula in SinkBasin"
     click(panel.run_button)
     wait_for(lambda: status(app) in ("succeeded", "failed", "not confirmed"), what="the end")
     app.wait_idle()
     assert status(app) == "failed", panel.detail.content
-    assert "goal from the user" in panel.goal_note.content
+    assert "goal from you" in panel.goal_note.content
     events = [e for e in load_export(app.live.session_dir / "session.json").events]
     assert [e.source for e in events if e.kind == "goal"] == ["planner", "user"]
     end = next(e for e in events if e.kind == "episode_finished")

@@ -290,11 +290,20 @@ class RunPanel:
     def _show_goal(self, text: str, source: str, doubt: str = "") -> None:
         self._goal_shown = text
         self.goal_field.value = text
-        note = f"goal from the {source}" if source else ""
+        note = f"goal from {_SOURCE_WORDS.get(source, 'the ' + source)}" if source else ""
         if doubt:
             note += f": not confirmed ({doubt}); edit it to judge by your own goal"
         self.goal_note.content = f"<sub>{escape(note)}</sub>" if note else ""
         self.goal_note.visible = bool(note)
+
+
+_SOURCE_WORDS = {
+    "task": "the suite task",
+    "alfred": "the ALFRED record",
+    "user": "you",
+    "planner": "the planner's reading",
+}
+"""How a goal's source (:data:`workbench.core.types.GOAL_SOURCES`) is said under the goal."""
 
 
 def goal_lines(conditions: list[tuple[str, bool]]) -> str:
