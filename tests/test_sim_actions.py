@@ -365,3 +365,34 @@ def test_open_while_holding_something_opens_one_with_room_for_it(w: KitchenWorld
     opened = ok(w, "Open", "Cabinet").instance
     assert opened != nearest and w.controller.has_room(opened, mug)
     assert ok(w, "Put", "Mug", "Cabinet").instance == opened
+
+
+def test_open_right_after_a_failed_look_opens_what_the_robot_looks_into() -> None:
+    """Whichever cabinet of a floor plan hides the spray bottle (in FloorPlan407 two of the three
+    that take one stand nearer another cabinet's front), the Open after the robot came to it and could not
+    see it opens that cabinet, not the one nearest where it stands."""
+    from workbench.sim.household.floorplan import floor_plan_room
+
+    w = KitchenWorld(floor_plan_room("FloorPlan407").spec)
+    try:
+        cabinets = sorted(f for f in w.scene.furniture if f.startswith("Cabinet"))
+        checked = []
+        for cabinet in cabinets:
+            w.reset(0)
+            bottles = [
+                o
+                for o in sorted(w.state.objects)
+                if w.state.objects[o].type == "SprayBottle" and w.state.objects[o].active
+            ]
+            if not all(w.controller.has_room(cabinet, o) for o in bottles[:1]):
+                continue  # a cabinet too small for a spray bottle
+            for oid in bottles:
+                w.place_object(oid, cabinet)
+            out = run(w, "Pickup", "SprayBottle")
+            assert out.reason == R.NOT_VISIBLE, out
+            assert ok(w, "Open", "Cabinet").instance == cabinet
+            ok(w, "Pickup", "SprayBottle")
+            checked.append(cabinet)
+        assert len(checked) >= 3, checked
+    finally:
+        w.close()

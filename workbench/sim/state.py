@@ -89,6 +89,9 @@ class WorldState:
     unseen: set[str] = field(default_factory=set)
     """Objects the agent walked to and could not see (hidden behind or under something): the
     next Pickup or Slice of their type tries another one first."""
+    missed: str | None = None
+    """The object the last step walked to and could not see, if it did: an Open right after
+    opens what the robot is looking into."""
 
     def copy(self) -> WorldState:
         return copy.deepcopy(self)

@@ -76,6 +76,7 @@ class Controller(SceneQueries):
         self._pairs: set[tuple[int, int, int]] = set()
         self._ghosts: set[str] = set()
         self._on_motion: MotionCallback | None = None
+        self._missed: str | None = None
 
     def mover_for(self, target: str | None) -> Mover:
         """A :class:`Mover` reporting to the current execution's motion callback."""
@@ -253,6 +254,7 @@ class Controller(SceneQueries):
                 subgoal, R.UNKNOWN_OBJECT, f"there is no {subgoal.object} in this scene"
             )
         self._on_motion = on_motion
+        self._missed, self.state.missed = self.state.missed, None
         self.state.path_length += 1  # the interaction itself
         handler = {
             "Pickup": self._pickup,
@@ -341,8 +343,10 @@ class Controller(SceneQueries):
     ) -> tuple[str, Mover, Outcome | None]:
         """Walk to face the nearest instance of the subgoal's furniture type (Open, Close,
         Toggle; a Close the nearest *open* one, if any is; an Open the nearest *closed* one, if
-        any is, and while holding something one with room for it, if any has: while holding
-        something of a kind put into one of them before, that one) and check it is at hand;
+        any is, and while holding something one with room for it, if any has; of those, right
+        after a step that came to an object and could not see it, the one the robot is looking
+        into; while holding something of a kind put into one of
+        them before, that one) and check it is at hand;
         ``clear_of_door``: stand outside its door's sweep."""
         cands = self.furniture_of(sg.object)
         if sg.action == "Close":
@@ -353,6 +357,9 @@ class Controller(SceneQueries):
             held = self.state.held
             roomy = [f for f in shut if held is not None and self.has_room(f, held)]
             cands = roomy or shut or cands
+            if self._missed is not None:
+                # the one the robot is looking into: it came to see something there and could not
+                cands = self._looked_into(cands) or cands
         before = self.went_into_before(self.state.held)
         if sg.action == "Open" and before in cands and not self.state.furniture[before].open:
             cands = [before]  # the one the held object's kind went into before (Pick Two)
@@ -366,6 +373,16 @@ class Controller(SceneQueries):
         if fail is None:
             fail = self._check_at_hand(sg, inst, fur.interact_point)
         return inst, mover, fail
+
+    def _looked_into(self, cands: list[str]) -> list[str]:
+        """Those of ``cands`` whose bounds hold the point the robot's gaze rests on."""
+        gaze = np.asarray(self.state.gaze, dtype=float)
+        out = []
+        for f in cands:
+            lo, hi = self.scene.furniture_aabb(f)
+            if np.all(gaze >= np.asarray(lo) - 0.05) and np.all(gaze <= np.asarray(hi) + 0.05):
+                out.append(f)
+        return out
 
     def _check_at_hand(self, sg: Subgoal, inst: str, point: np.ndarray) -> Outcome | None:
         """The failure when ``inst`` (at ``point``) is out of reach or not visible, else None."""
@@ -383,6 +400,7 @@ class Controller(SceneQueries):
         fail = self._check_at_hand(sg, inst, self.object_point(inst))
         if fail is not None and fail.reason == R.NOT_VISIBLE:
             self.state.unseen.add(inst)
+            self.state.missed = inst
         else:
             self.state.unseen.discard(inst)
         return fail
