@@ -86,6 +86,32 @@ def _rect(f) -> np.ndarray:
     )
 
 
+def test_nothing_below_a_basin_reaches_into_it_in_all_120(plans) -> None:
+    """A cabinet or drawer under a sink's or a bathtub's basin ends below the basin's bottom (a
+    top reaching into it hid what lies in the basin)."""
+    basins = 0
+    for name, b in plans.items():
+        for basin in b.spec.furniture:
+            if basin.type not in ("SinkBasin", "BathtubBasin"):
+                continue
+            basins += 1
+            bottom = basin.position[2]
+            for f in b.spec.furniture:
+                if f.type not in ("Cabinet", "Drawer") or f.position[2] >= bottom:
+                    continue
+                top = f.position[2] + f.size[2]
+                overlap = polygon_distance(_rect(f).mean(axis=0, keepdims=True), _rect(basin))
+                inside = bool(overlap[0] == 0.0) or _overlap(_rect(f), _rect(basin)) > 0.01
+                assert not inside or top <= bottom + 0.01, (name, f.id, basin.id, top, bottom)
+    assert basins >= 90
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> float:
+    """The smaller side of two footprints' axis-aligned overlap (0 when apart)."""
+    lo, hi = np.maximum(a.min(axis=0), b.min(axis=0)), np.minimum(a.max(axis=0), b.max(axis=0))
+    return float(max(0.0, min(hi - lo)))
+
+
 def test_the_built_furniture_leaves_alfreds_floor_free_in_all_120(plans) -> None:
     """What stands below the agent's head keeps its radius from nearly every reachable cell
     (a cell stays blocked only where a piece could not be cut back without leaving where ALFRED

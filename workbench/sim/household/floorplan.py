@@ -506,6 +506,24 @@ class _Layout:
                 it.xy = it.xy + ((lo + hi) / 2) * right
                 it.width = float(hi - lo)
 
+    def lower_under_basins(self) -> None:
+        """A cabinet or drawer under a sink's or a bathtub's basin ends below the basin's bottom:
+        in AI2-THOR it stands under the basin, and a top that reached into it would hide what
+        lies in the basin (and leave no room there)."""
+        for basin in [i for i in self.items if i.type in ("SinkBasin", "BathtubBasin")]:
+            br = basin.rect()
+            for it in self.items:
+                if it.type in BASINS or it.type in SURFACES or it.z >= basin.z:
+                    continue
+                r = it.rect()
+                if min(r[2], br[2]) - max(r[0], br[0]) <= 0.01 or (
+                    min(r[3], br[3]) - max(r[1], br[1]) <= 0.01
+                ):
+                    continue
+                below = basin.z - 0.005 - it.z
+                if it.top() > basin.z + 0.005 and below >= min(0.25, 0.5 * it.height):
+                    it.height = float(below)
+
     def separate(self) -> None:
         """Pieces at the same height that overlap are pushed apart (up to 0.4 m each), then
         narrowed; counters, fridges, beds, bathtubs and the pieces a sink brings stay put."""
@@ -724,6 +742,7 @@ def floor_plan_room(
     lay.separate()
     lay.inside_walls()
     lay.clear_floor()
+    lay.lower_under_basins()
     # parents again, now that counters and tables have their final footprints
     placed = [(t, xy, y, lay.parent_of(t, xy, y)) for t, xy, y, _ in placed]
     lay.assign_ids()
