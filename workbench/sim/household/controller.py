@@ -341,13 +341,15 @@ class Controller(SceneQueries):
     def _arrive_at_furniture(
         self, sg: Subgoal, on_motion, hooks, *, clear_of_door: bool
     ) -> tuple[str, Mover, Outcome | None]:
-        """Walk to face the nearest instance of the subgoal's furniture type (Open, Close,
-        Toggle; a Close the nearest *open* one, if any is; an Open the nearest *closed* one, if
-        any is, and while holding something one with room for it, if any has; of those, right
-        after a step that came to an object and could not see it, the one the robot is looking
-        into; while holding something of a kind put into one of
-        them before, that one) and check it is at hand;
-        ``clear_of_door``: stand outside its door's sweep."""
+        """Walk to face the nearest instance of the subgoal's furniture type and check it is at
+        hand (``clear_of_door``: stand outside its door's sweep).
+
+        Open, Close and Toggle act on the nearest instance, except that a Close takes the
+        nearest *open* one, if any is; an Open the nearest *closed* one, if any is (holding
+        something, one with room for it, if any has; right after a step that came to an object
+        and could not see it, the one the robot is looking into); and an Open while holding
+        something of a kind put into one of them before, that one.
+        """
         cands = self.furniture_of(sg.object)
         if sg.action == "Close":
             cands = [f for f in cands if self.state.furniture[f].open] or cands
