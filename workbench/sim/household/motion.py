@@ -4,8 +4,9 @@ Everything that moves the world in time goes through :class:`Mover`, which advan
 clock and calls the ``on_motion`` callback at about 30 Hz of that clock with the pose of every
 movable body (objects and the agent) and every door/drawer joint. The agent body is kinematic:
 it is teleported along the path in small increments with one physics step each and a collision
-check against furniture. Doors and drawers are driven by their joint motors and stepped in
-physics; objects resting in a drawer, and the contents of a movable receptacle, ride along.
+check against furniture. Doors and drawers are kinematic too: set along their way at their
+motor's speed, a physics tick at a time; objects resting in a drawer, and the contents of a
+movable receptacle, ride along.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from workbench.sim.state import WorldState
 TURN_SPEED = math.pi
 """Nominal turning speed (rad/s) for the episode clock."""
 TURN_STEP = math.radians(20.0)
+JOINT_SPEED = 2.5
+"""How fast a door swings (rad/s) or a drawer slides (m/s), as its motor would drive it."""
 SETTLE_STEPS = 24
 
 
@@ -180,7 +183,9 @@ class Mover(FrameEmitter):
     # ------------------------------------------------------------------ doors and drawers
 
     def drive_joint(self, fid: str, target: float) -> None:
-        """Swing a door or slide a drawer to ``target`` with its motor, stepping physics."""
+        """Swing a door or slide a drawer to ``target`` at its motor's speed, a physics tick at
+        a time (set, not stepped: nothing a door meets stops it, and what rides in a drawer
+        moves with it)."""
         scene = self.scene
         fur = scene.furniture[fid]
         if fur.joint is None:
@@ -192,14 +197,13 @@ class Mover(FrameEmitter):
             oids = [o for o in self.state.children(fid) if self.state.objects[o].region == reg.name]
             oids += [d for o in oids for d in self.state.descendants(o)]
             link_riders[reg.link] = self._rel(fur.body, reg.link, oids)
-        scene.hold_joint(fid, target)
-        for _ in range(480):
-            scene.step(1)
+        start = scene.joint_position(fid)
+        ticks = max(1, math.ceil(abs(target - start) / (JOINT_SPEED * DT)))
+        for k in range(1, ticks + 1):
+            scene.set_joint(fid, start + (target - start) * k / ticks)
             for link, rels in link_riders.items():
                 self._apply_rel(fur.body, link, rels)
             self.advance(DT)
-            if abs(scene.joint_position(fid) - target) < 0.004:
-                break
         scene.set_joint(fid, target)
         for link, rels in link_riders.items():
             self._apply_rel(fur.body, link, rels)
