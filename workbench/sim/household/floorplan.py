@@ -81,6 +81,14 @@ BASINS = ("Sink", "SinkBasin", "Faucet", "Bathtub", "BathtubBasin")
 AGENT_HEIGHT = 1.4
 """The agent's body height: pieces whose base is above it (wall cabinets) hang over its head."""
 
+DEEP_FROM = 1.0
+"""A cabinet hanging this high (or higher) holds things to its back, where the agent's eye
+(1.5 m) still sees them when it is open; a lower one only at its front, as the hand-made rooms'."""
+
+SEGMENT_PAD = 0.2
+"""How far a counter segment reaches around the objects it is built for (the widest object's
+half footprint and the top's inset)."""
+
 CLEAR = 0.27
 """How near a piece may come to a reachable cell: the agent's radius (0.2) and what handles and
 fronts stick out (0.07), since in AI2-THOR nothing stands where its agent can stand."""
@@ -336,6 +344,13 @@ class _Item:
     def top(self) -> float:
         return self.z + self.height
 
+    def set_rect(self, box: Sequence[float]) -> None:
+        """Take the world axis-aligned footprint ``box`` (``x0, y0, x1, y1``)."""
+        f, _ = self.axes()
+        ex, ey = box[2] - box[0], box[3] - box[1]
+        self.xy = np.array([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2])
+        self.depth, self.width = (ex, ey) if abs(f[0]) > 0.5 else (ey, ex)
+
 
 class _Layout:
     def __init__(self, fp: FloorPlan) -> None:
@@ -371,7 +386,7 @@ class _Layout:
         h = float(proto["size"][2])
         z = float(proto["z"])
         stacked = self._stacked(p)
-        if p.type == "Shelf" and stacked:  # one board of a shelf unit: a board at its height
+        if p.type == "Shelf":  # AI2-THOR's shelf is one board (of a unit, or on a wall)
             return (0.0, max(0.05, y + 0.02))
         if p.type in ("Cabinet", "Drawer") and stacked:
             gap = min(abs(q.position[1] - y) for q in stacked)
@@ -394,7 +409,7 @@ class _Layout:
         xy = np.array(self.fp.to_world(p.position[0], p.position[2]))
         pose_xy = np.array(self.fp.to_world(p.pose[0], p.pose[1])) if p.pose else None
         z, h = self._vertical(p, proto)
-        if p.type == "Shelf" and self._stacked(p):
+        if p.type == "Shelf":
             proto = proto | {"model": "slab", "shelves": [], "regions": None}
         w, d = float(proto["size"][0]), float(proto["size"][1])
         item = _Item(p.type, p.thor_id, xy, z, self._facing(xy, pose_xy), w, d, h, proto, pose_xy)
@@ -506,6 +521,77 @@ class _Layout:
                 it.xy = it.xy + ((lo + hi) / 2) * right
                 it.width = float(hi - lo)
 
+    def add_counter_segments(self, objects: Sequence[tuple[str, np.ndarray, float, int]]) -> None:
+        """Objects recorded on a counter that its built rectangle does not hold (AI2-THOR's
+        counters run long, round corners and on past a sink) get a counter segment of their own,
+        at the counter's height: one around each group of them that no sink, basin or other
+        piece at that height cuts through."""
+        counters = [i for i in self.items if i.type == "CounterTop"]
+        groups: dict[int, list[list[float]]] = {}
+        for _typ, xy, _y, k in objects:
+            if k < 0 or self.items[k].type != "CounterTop":
+                continue
+            if any(c.contains(xy) < 0.02 for c in counters):
+                continue
+            box = [
+                xy[0] - SEGMENT_PAD,
+                xy[1] - SEGMENT_PAD,
+                xy[0] + SEGMENT_PAD,
+                xy[1] + SEGMENT_PAD,
+            ]
+            boxes = groups.setdefault(k, [])
+            for other in boxes:
+                merged = [
+                    min(box[0], other[0]),
+                    min(box[1], other[1]),
+                    max(box[2], other[2]),
+                    max(box[3], other[3]),
+                ]
+                gap = max(merged[2] - merged[0] - (box[2] - box[0]) - (other[2] - other[0]), 0.0)
+                gap = max(gap, merged[3] - merged[1] - (box[3] - box[1]) - (other[3] - other[1]))
+                if gap < 0.6 and not self._cuts(merged, self.items[k]):
+                    other[:] = merged
+                    break
+            else:
+                if not self._cuts(box, self.items[k]):
+                    boxes.append(box)
+        for k, boxes in groups.items():
+            host = self.items[k]
+            f, _ = host.axes()
+            for x0, y0, x1, y1 in boxes:
+                ex, ey = x1 - x0, y1 - y0
+                depth, width = (ex, ey) if abs(f[0]) > 0.5 else (ey, ex)
+                self.items.append(
+                    _Item(
+                        "CounterTop",
+                        None,
+                        np.array([(x0 + x1) / 2, (y0 + y1) / 2]),
+                        host.z,
+                        host.facing,
+                        width,
+                        depth,
+                        host.height,
+                        host.proto,
+                        anchored=True,
+                    )
+                )
+
+    def _cuts(self, box: Sequence[float], host: _Item) -> bool:
+        """Whether a piece other than a counter stands in ``box`` at ``host``'s top."""
+        top = host.top()
+        for it in self.items:
+            if it.type == "CounterTop":
+                continue
+            z0, z1 = it.band()
+            if z1 <= top - 0.04 or z0 >= top - 0.01:
+                continue
+            r = it.rect()
+            if min(r[2], box[2]) - max(r[0], box[0]) > 0.02 and (
+                min(r[3], box[3]) - max(r[1], box[1]) > 0.02
+            ):
+                return True
+        return False
+
     def separate(self) -> None:
         """Pieces at the same height that overlap are pushed apart (up to 0.4 m each), then
         narrowed; counters, fridges, beds, bathtubs and the pieces a sink brings stay put."""
@@ -561,6 +647,24 @@ class _Layout:
                 c = np.clip(it.home, it.rect()[:2], it.rect()[2:])
                 it.xy = it.xy + (it.home - c) * (1 - 0.085 / d)
 
+    def fit_under_tops(self) -> None:
+        """A cabinet or drawer that stands under a counter, table, desk or dresser top (as
+        AI2-THOR's do) ends just below that top instead of reaching into it."""
+        for it in self.items:
+            if it.type not in ("Cabinet", "Drawer") or it.z >= AGENT_HEIGHT:
+                continue
+            for host in self.items:
+                if host.type not in SURFACES or host.proto.get("model") not in ("slab", "table"):
+                    continue
+                low = host.band()[0]
+                if not (it.z < low - 0.1 and it.top() > low + 0.01):
+                    continue
+                r, hr = it.rect(), host.rect()
+                if min(r[2], hr[2]) - max(r[0], hr[0]) > 0.01 and (
+                    min(r[3], hr[3]) - max(r[1], hr[1]) > 0.01
+                ):
+                    it.height = low - 0.005 - it.z
+
     def clear_floor(self) -> None:
         """No piece reaches onto the floor ALFRED's agent stands on: a piece below the agent's
         head that comes closer than :data:`CLEAR` to a reachable cell is cut back on the side
@@ -608,10 +712,7 @@ class _Layout:
                 if best is None:
                     break
                 box = best[1]
-            f, _ = it.axes()
-            ex, ey = box[2] - box[0], box[3] - box[1]
-            it.xy = np.array([(box[0] + box[2]) / 2, (box[1] + box[3]) / 2])
-            it.depth, it.width = (ex, ey) if abs(f[0]) > 0.5 else (ey, ex)
+            it.set_rect(box)
 
     def inside_walls(self) -> None:
         """No piece reaches past the room's near walls (x = 0, y = 0)."""
@@ -631,7 +732,10 @@ class _Layout:
                 # AI2-THOR's counters run far beyond the one point their id gives
                 f, r = it.axes()
                 off = xy - it.xy
-                d = math.hypot(max(abs(off @ f) - it.depth / 2, 0.0), max(abs(off @ r) - 1.5, 0.0))
+                far = math.hypot(
+                    max(abs(off @ f) - it.depth / 2, 0.0), max(abs(off @ r) - 1.5, 0.0)
+                )
+                d = min(d, far + 0.05)  # a piece that holds it, first
             below = it.z - 0.05 - y  # the receptacle starts above the object
             inside = rules.is_openable(it.type) and d < 0.15 and it.z - 0.05 <= y <= it.top() + 0.05
             over = y - it.top()  # below a top by more than an object's size: under it, not on it
@@ -658,6 +762,8 @@ def _furniture_entry(it: _Item) -> dict[str, Any]:
         d["regions"] = it.proto["regions"]
     shelves = [s for s in d.get("shelves") or [] if s < it.height - 0.05]
     d["shelves"] = shelves
+    if d.get("model") == "cabinet" and it.z >= DEEP_FROM:
+        d["deep"] = True  # ALFRED's objects lie at the back of a wall cabinet too
     return d | {
         "type": it.type,
         "id": it.id,
@@ -721,6 +827,8 @@ def floor_plan_room(
         names.append(str(pose.get("name") or typ))
     lay.grow(placed)
     lay.cut_around_sinks()
+    lay.add_counter_segments(placed)
+    lay.fit_under_tops()
     lay.separate()
     lay.inside_walls()
     lay.clear_floor()

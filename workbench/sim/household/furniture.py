@@ -126,7 +126,7 @@ def _cabinet(spec: FurnitureSpec) -> FurnitureModel:
     else:
         regions = []
         tops = [s - t for s in sorted(spec.shelves)] + [h - t]
-        depth = min(d - t - 0.08, 0.3)
+        depth = d - t - 0.08 if spec.deep else min(d - t - 0.08, 0.3)
         for k, (z, top) in enumerate(zip(levels, tops, strict=True)):
             regions.append(
                 RegionModel(

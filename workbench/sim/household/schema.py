@@ -199,6 +199,10 @@ class FurnitureSpec(_Strict):
     """Heights of interior boards (``cabinet``, ``shelf`` and ``cart`` models); each gives a region."""
     regions: list[RegionSpec] | None = None
     """Placement regions; ``null`` derives them from the model."""
+    deep: bool = False
+    """Derived regions inside a ``cabinet`` reach its whole interior depth (a floor plan's wall
+    cabinets hold things where ALFRED recorded them, at the back too); otherwise only the front
+    0.3 m, which the agent sees into when the door is open."""
     initial: InitialFurnitureState = Field(default_factory=InitialFurnitureState)
     stand: tuple[float, float] | None = None
     """World ``(x, y)`` the agent interacts with it from (a floor plan's ALFRED interaction
