@@ -200,10 +200,10 @@ def test_record_objects_start_at_their_poses_in_the_receptacle_that_holds_them(s
             near += d <= 0.1
             in_parent += parent == spec.candidates[0]
             assert parent in spec.candidates, (rec.id, oid)
-    # measured on this sample: 66% within 0.1 m (most of the rest at the back of low cabinets,
+    # measured on this sample: 70% within 0.1 m (most of the rest at the back of low cabinets,
     # drawers and fridges, which hold things only at their front, or beside a crowded spot),
-    # 93% in the receptacle of their pose
-    assert total > 500 and near / total >= 0.64 and in_parent / total >= 0.91, (
+    # 92.5% in the receptacle of their pose
+    assert total > 500 and near / total >= 0.67 and in_parent / total >= 0.91, (
         near,
         in_parent,
         total,

@@ -103,21 +103,21 @@ def test_opening_a_receptacle_walks_to_alfreds_pose_for_it(worlds) -> None:
 
 
 def test_an_object_the_agent_cannot_see_where_it_went_is_not_tried_again_first() -> None:
-    """Record 307 (FloorPlan318): the nearest phone lies hidden on the bed; the next try walks
-    to another phone instead of the same hidden one."""
+    """Record 186 (FloorPlan302): the nearest key chain lies out of view on a shelf; the next
+    try walks to another key chain instead of the same hidden one."""
     from workbench.session.alfred_records import load_records, record_task
     from workbench.sim.household.alfred_room import RoomLayout, RoomWorlds, record_seed
 
     data = LAYOUTS.parent / "valid_seen.jsonl"
-    rec = load_records(data)[307]
+    rec = load_records(data)[186]
     lay = RoomLayout.model_validate(record_task(rec).layout)
     rooms = RoomWorlds()
     try:
         w = rooms.get(lay)
         w.reset(record_seed(lay, 0))
-        first = w.controller.execute(Subgoal(action="Pickup", object="CellPhone"))
+        first = w.controller.execute(Subgoal(action="Pickup", object="KeyChain"))
         assert not first.success and first.instance in w.state.unseen, first.message
-        again = w.controller.execute(Subgoal(action="Pickup", object="CellPhone"))
+        again = w.controller.execute(Subgoal(action="Pickup", object="KeyChain"))
         assert again.instance != first.instance
         assert again.success, again.message
     finally:

@@ -48,6 +48,10 @@ from workbench.sim.household.schema import SceneSpec
 from workbench.sim.state import FurnState, ObjState, WorldState
 from workbench.sim.viewer import JointInfo, MeshPart
 
+AT_SPOT = 0.1
+"""How near its recorded ``at`` a free spot must be for an object to take it in the first pass
+of a reset (see :meth:`KitchenWorld.reset`)."""
+
 
 class KitchenWorld(BulletWorld):
     """A household world built from a scene spec (see the module docstring)."""
@@ -109,8 +113,17 @@ class KitchenWorld(BulletWorld):
         for fid, fs in st.furniture.items():
             fur = sc.furniture[fid]
             sc.set_joint(fid, fur.open_position if fs.open else 0.0)
+        # a recorded start whose spot is free is taken first, before an object that finds its
+        # own spot taken is put beside it (and onto another's)
+        placed = {
+            oid
+            for oid, info in sc.objects.items()
+            if info.spec is not None
+            and info.spec.at is not None
+            and self._place_at(oid, placement.base_yaw(sc, oid), within=AT_SPOT)
+        }
         for oid, info in sc.objects.items():
-            if info.spec is not None:
+            if info.spec is not None and oid not in placed:
                 self._place_initial(oid, rng)
         self._place_agent(rng)
         st.walked = [st.agent[:2]]
@@ -129,20 +142,23 @@ class KitchenWorld(BulletWorld):
                 weights.append(w / len(insts))
         return ids, weights
 
-    def _place_at(self, oid: str, yaw: float) -> bool:
-        """A recorded start: the free spot nearest ``at`` on the first candidate."""
+    def _place_at(self, oid: str, yaw: float, within: float | None = None) -> bool:
+        """A recorded start: the free spot nearest ``at`` on the first candidate (only on it,
+        and only a spot within ``within`` of ``at``, when that is given)."""
         sc, st = self.scene, self.state
         spec = sc.objects[oid].spec
         assert spec is not None and spec.at is not None
         ids, _ = self._candidates(oid)
         at = np.asarray(spec.at, dtype=float)
-        for owner in ids:
+        for owner in ids[:1] if within is not None else ids:
             regs = list(placement.regions_of(sc, owner))
             base = sc.furniture[owner].origin[2] if owner in sc.furniture else 0.0
             regs.sort(key=lambda r: (round(abs(base + r.center[2] - at[2]), 3), r.name))
             for r in regs:
                 spot = placement.find_spot(sc, st, r, oid, yaw, prefer_xy=at[:2])
-                if spot is not None:
+                if spot is not None and (
+                    within is None or math.dist(spot.position[:2], at[:2]) <= within
+                ):
                     sc.set_pose(oid, spot.position, spot.orientation)
                     st.objects[oid].parent, st.objects[oid].region = owner, r.name
                     return True
