@@ -2,13 +2,15 @@
 
 Run ``python benchmarks/bench_floorplans.py [--plans N]``. Prints, over the floor plans (all 120
 by default): the spec build from the layout files and the world build (pybullet bodies), median
-and max; a reset; which of ALFRED's reachable cells the agent can stand on, and a route over them; one egocentric frame (320x240) in the record with the most objects; and the
-specs of all valid_seen records (what the geometry test samples).
+and max; a reset; which of ALFRED's reachable cells the agent can stand on, and a route over them; one egocentric frame (320x240) in the record with the most objects; the
+specs of all valid_seen records (what the geometry test samples); and, over all of them reset,
+how many objects start within 0.1 m of their recorded poses and in the receptacle of their pose.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import time
 from pathlib import Path
@@ -27,6 +29,27 @@ DATA = Path(__file__).resolve().parents[2] / "shared" / "data" / "alfred" / "val
 
 def _stats(xs: list[float]) -> str:
     return f"median {1000 * statistics.median(xs):7.1f} ms, max {1000 * max(xs):7.1f} ms"
+
+
+def _poses(layouts: list[RoomLayout]) -> tuple[int, int, int]:
+    """Objects in play at reset: how many lie within 0.1 m (horizontally) of their recorded
+    pose, how many on or in the receptacle that holds that pose, and how many there are."""
+    near = held = total = 0
+    rooms = RoomWorlds()
+    with stdout_to_stderr():
+        for lay in layouts:
+            world = rooms.get(lay)
+            world.reset(record_seed(lay))
+            for oid, info in world.scene.objects.items():
+                st = world.state.objects[oid]
+                if info.spec is None or info.spec.at is None or not st.active:
+                    continue
+                pos, _ = world.scene.pose(oid)
+                total += 1
+                near += math.dist(pos[:2], info.spec.at[:2]) <= 0.1
+                held += st.parent == info.spec.candidates[0]
+    rooms.close()
+    return near, held, total
 
 
 def main() -> None:
@@ -75,6 +98,12 @@ def main() -> None:
     wall = time.perf_counter() - t
     print(
         f"{len(layouts)} records' room specs: {wall:5.1f} s ({1000 * wall / len(layouts):.1f} ms each)"
+    )
+    near, held, total = _poses(layouts)
+    print(
+        f"{len(layouts)} records' objects at reset: {100 * near / total:.1f}% within 0.1 m of "
+        f"their recorded poses, {100 * held / total:.1f}% in the receptacle of their pose "
+        f"({total} in play)"
     )
     biggest = max(layouts, key=lambda lay: len(lay.object_poses))
     rooms = RoomWorlds()
