@@ -287,6 +287,18 @@ def test_a_room_of_the_same_trial_is_reused_and_another_is_built(rooms: RoomWorl
     assert rooms.get(record_task(other).layout) is not w1
 
 
+def test_the_annotations_of_a_trial_share_one_built_room_each_said_to_be_its_own() -> None:
+    records = load_records(DATA)
+    a, b = records[0], records[1]
+    ra = built_room(RoomLayout.model_validate(record_task(a).layout))
+    rb = built_room(RoomLayout.model_validate(record_task(b).layout))
+    assert ra.spec.furniture == rb.spec.furniture and ra.spec.objects == rb.spec.objects
+    assert a.id in ra.spec.description and b.id in rb.spec.description
+    assert b.id not in ra.spec.description
+    again = built_room(RoomLayout.model_validate(record_task(a).layout))
+    assert again.spec.description == ra.spec.description
+
+
 def test_a_room_is_deterministic_from_record_and_seed(rooms: RoomWorlds) -> None:
     lay = RoomLayout.model_validate(record_task(load_records(DATA)[37]).layout)
     w = built(rooms, lay)

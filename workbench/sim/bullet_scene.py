@@ -7,6 +7,8 @@ lookup table from body ids to instance indices that turns a segmentation buffer 
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
 import math
 
 import numpy as np
@@ -35,6 +37,26 @@ def new_client() -> BulletClient:
     return client
 
 
+def _libc_trim():
+    name = ctypes.util.find_library("c")
+    if name is None:
+        return None
+    try:
+        return ctypes.CDLL(name).malloc_trim
+    except (OSError, AttributeError):  # not glibc
+        return None
+
+
+_TRIM = _libc_trim()
+
+
+def release_freed_memory() -> None:
+    """Hand the memory a closed client freed back to the system (glibc keeps freed blocks in
+    its heap, where a long evaluation's many rooms would fragment it); nothing elsewhere."""
+    if _TRIM is not None:
+        _TRIM(0)
+
+
 def urdf_links(
     client: BulletClient, body: int, articulation: str | None
 ) -> tuple[dict[str, int], int | None]:
@@ -61,4 +83,12 @@ def instance_lut(body_instance: dict[int, str], size: int) -> tuple[list[str], n
     return instance_ids, lut
 
 
-__all__ = ["DT", "instance_lut", "new_client", "quat_yaw", "urdf_links", "yaw_of"]
+__all__ = [
+    "DT",
+    "instance_lut",
+    "new_client",
+    "quat_yaw",
+    "release_freed_memory",
+    "urdf_links",
+    "yaw_of",
+]

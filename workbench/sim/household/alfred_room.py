@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import zlib
 from collections.abc import Mapping, Sequence
+from dataclasses import replace
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
 from workbench.core.errors import ConfigError
+from workbench.sim.bullet_scene import release_freed_memory
 from workbench.sim.household.floorplan import BuiltRoom, floor_plan_room, thor_position
 from workbench.sim.household.schema import SceneSpec
 
@@ -62,11 +64,30 @@ def built_room(layout: RoomLayout) -> BuiltRoom:
     """
     if not layout.object_poses:
         raise ConfigError(f"record {layout.id}: no object_poses to set its room up from")
-    try:
-        return floor_plan_room(layout.floor_plan, layout.model_dump(), directory=layout.layouts)
-    except ConfigError as e:
-        msg = str(e)
-        raise ConfigError(msg if layout.id in msg else f"record {layout.id}: {msg}") from None
+    key = layout.model_dump_json(exclude={"id", "expert_path_length"})
+    hit = _BUILT.get(key)
+    if hit is None:
+        try:
+            room = floor_plan_room(layout.floor_plan, layout.model_dump(), directory=layout.layouts)
+        except ConfigError as e:
+            msg = str(e)
+            raise ConfigError(msg if layout.id in msg else f"record {layout.id}: {msg}") from None
+        if len(_BUILT) >= _BUILT_KEPT:
+            _BUILT.pop(next(iter(_BUILT)))
+        _BUILT[key] = hit = (layout.id, room)
+    built_for, room = hit
+    if built_for == layout.id:
+        return room
+    # another annotation of the same trial: the same room, said to be set up for this record
+    said = room.spec.description.replace(f"record {built_for}", f"record {layout.id}")
+    return replace(room, spec=room.spec.model_copy(update={"description": said}))
+
+
+_BUILT: dict[str, tuple[str, BuiltRoom]] = {}
+"""The rooms built last, by what they were built from (the annotations of one trial, run one
+after another, share one)."""
+
+_BUILT_KEPT = 4
 
 
 def room_spec(layout: RoomLayout) -> SceneSpec:
@@ -148,6 +169,7 @@ class RoomWorlds:
             return kept[1]
         if kept is not None:
             kept[1].close()
+            release_freed_memory()
         world = KitchenWorld(spec, width=self.width, height=self.height)
         world.floor_plan = room
         self.built += 1
