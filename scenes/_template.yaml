@@ -85,6 +85,8 @@ furniture:                      # required, at least one entry
       drawer_height: 0.18       # prismatic: inner height of the drawer box
     shelves: [0.43]             # cabinet/shelf/cart models: heights of interior boards; each
                                 #   board and the floor of the shell become placement regions
+    deep: false                 # cabinet model: derived regions reach the whole interior depth
+                                #   (default: the front 0.3 m, what the agent sees into open)
     regions:                    # optional; null (default) derives regions from the model
       - name: floor
         center: [-0.02, 0.0, 0.02]   # forward, right, height of the supporting surface

@@ -99,6 +99,28 @@ def test_episode_replays_identically_after_another_episode(world: KitchenWorld) 
     assert run() == first
 
 
+def test_a_reset_restored_is_the_reset_laid_out_anew(world: KitchenWorld) -> None:
+    """A seed reset again is restored from the reset kept (see ``KitchenWorld.reset``): after an
+    episode that sliced, opened and carried things, it is the same world as laying it out anew."""
+
+    def seen() -> tuple:
+        st = world.state
+        objs = sorted(
+            (o.id, o.active, o.parent, o.held, o.sliced, o.dirty) for o in st.objects.values()
+        )
+        furn = sorted((f, s.open, s.on) for f, s in st.furniture.items())
+        return placements(world), objs, furn, st.agent, world.observe().rgb.tobytes()
+
+    world.reset(4)
+    for step in [("Pickup", "Knife"), ("Slice", "Apple"), ("Open", "Fridge"), ("Pickup", "Mug")]:
+        world.execute(sg(*step))
+    world.reset(4)
+    restored = seen()
+    world._resets.clear()
+    world.reset(4)
+    assert seen() == restored
+
+
 def test_different_seeds_differ(world: KitchenWorld) -> None:
     seen = set()
     frames = set()

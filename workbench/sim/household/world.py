@@ -52,6 +52,9 @@ AT_SPOT = 0.1
 """How near its recorded ``at`` a free spot must be for an object to take it in the first pass
 of a reset (see :meth:`KitchenWorld.reset`)."""
 
+RESETS_KEPT = 4
+"""How many resets (by seed) a world keeps to restore."""
+
 
 class KitchenWorld(BulletWorld):
     """A household world built from a scene spec (see the module docstring)."""
@@ -71,6 +74,8 @@ class KitchenWorld(BulletWorld):
         self.grid = NavGrid(self.scene)
         self.floor_grid = FloorGrid(self.scene) if spec.floor is not None else None
         self.controller = Controller(self.scene, self.camera, self.grid, self.floor_grid)
+        self._resets: dict[int, tuple[int, WorldState]] = {}
+        """Seed -> the pybullet state and world state a reset with it left (the last few)."""
 
     # ------------------------------------------------------------------ protocol
 
@@ -95,8 +100,17 @@ class KitchenWorld(BulletWorld):
         )
 
     def reset(self, seed: int) -> None:
-        """Re-initialise by seed: placements, dirt, agent start pose; clears armed failures."""
+        """Re-initialise by seed: placements, dirt, agent start pose; clears armed failures.
+
+        A reset is a function of the seed, so the last few are kept and a seed reset again
+        (the annotations of one ALFRED trial) is restored, not laid out anew."""
         sc = self.scene
+        kept = self._resets.get(int(seed))
+        if kept is not None:
+            sc.client.restoreState(kept[0])
+            self.controller.state = kept[1].copy()
+            self.controller.reset_physics_config()
+            return
         sc.client.restoreState(sc.pristine)
         rng = np.random.default_rng(int(seed))
         rnd = self.spec.randomisation
@@ -128,6 +142,10 @@ class KitchenWorld(BulletWorld):
         self._place_agent(rng)
         st.walked = [st.agent[:2]]
         self.controller.sync_physics()
+        if len(self._resets) >= RESETS_KEPT:
+            old_state, _ = self._resets.pop(next(iter(self._resets)))
+            sc.client.removeState(old_state)
+        self._resets[int(seed)] = (sc.client.saveState(), st.copy())
 
     def _candidates(self, oid: str) -> tuple[list[str], list[float]]:
         spec = self.scene.objects[oid].spec
