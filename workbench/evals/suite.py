@@ -71,15 +71,15 @@ _WORKER: dict[str, Any] = {}
 
 
 def _warm_meaning() -> None:
-    """Load the offline reasoner's sentence-embedding model in the background as the worker
-    starts, so that its one step in memory (about 200 MB) comes before the first episodes,
-    not whenever a record first describes a thing; a failure to load is left to the reading
-    that needs it, which says why."""
-    from workbench.language import embedding
+    """Load the offline reasoner's sentence-embedding model, and embed the type descriptions,
+    in the background as the worker starts, so that its one step in memory (about 200 MB)
+    comes before the first episodes, not whenever a record first describes a thing; a failure
+    to load is left to the reading that needs it, which says why."""
+    from workbench.language import embedding, meaning
 
     def load() -> None:
         with contextlib.suppress(Exception):
-            embedding.shared_embedder()
+            meaning.warm_up()
 
     if embedding.runtime() is not None:
         threading.Thread(target=load, name="meaning-warm-up", daemon=True).start()

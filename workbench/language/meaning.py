@@ -256,6 +256,15 @@ class _DescriptionIndex:
 _INDEX = _DescriptionIndex()
 
 
+def warm_up() -> None:
+    """Load the model and embed every type's description now (an evaluation worker does this
+    as it starts, so that memory reaches its size before the first episode); nothing without
+    the model."""
+    model = embedding.shared_embedder()
+    if model is not None:
+        _INDEX.of(model, sorted(DESCRIPTIONS))
+
+
 def describe(t: str) -> str:
     """The text a type is matched by: its spoken name and its description."""
     src = ALFRED.source_of_sliced(t)
