@@ -2,7 +2,8 @@
 
 Run ``python benchmarks/bench_floorplans.py [--plans N]``. Prints, over the floor plans (all 120
 by default): the spec build from the layout files and the world build (pybullet bodies), median
-and max; a reset; which of ALFRED's reachable cells the agent can stand on, and a route over them; one egocentric frame (320x240) in the record with the most objects; the
+and max; a reset; which of ALFRED's reachable cells and interaction poses the agent can stand
+on, and a route over them; one egocentric frame (320x240) in the record with the most objects; the
 specs of all valid_seen records (what the geometry test samples); and, over all of them reset,
 how many objects start within 0.1 m of their recorded poses and in the receptacle of their pose.
 """
@@ -58,6 +59,7 @@ def main() -> None:
     ap.add_argument("--dataset", default=str(DATA))
     args = ap.parse_args()
     specs, worlds, resets, grids, routes, usable = [], [], [], [], [], []
+    poses, poses_ok = 0, 0
     with stdout_to_stderr():
         for name in floor_plans()[: args.plans]:
             t = time.perf_counter()
@@ -66,7 +68,8 @@ def main() -> None:
             t = time.perf_counter()
             world = KitchenWorld(room.spec)
             worlds.append(time.perf_counter() - t)
-            t_reset, _ = timed(lambda world=world: world.reset(0), 3)
+            # laid out anew each time (a seed reset again is restored from the one kept)
+            t_reset, _ = timed(lambda world=world: (world._resets.clear(), world.reset(0)), 3)
             resets.append(t_reset)
             fg = world.floor_grid
             t = time.perf_counter()
@@ -79,6 +82,12 @@ def main() -> None:
             fg.route(start, 0.0, far)
             routes.append(time.perf_counter() - t)
             usable.append(float(ok.mean()))
+            for f in room.spec.furniture:  # ALFRED's interaction poses: stood on and reached
+                if f.stand is None:
+                    continue
+                poses += 1
+                k = int(np.argmin(np.linalg.norm(fg.points - np.asarray(f.stand), axis=1)))
+                poses_ok += bool(ok[k] and labels[k] == labels[start])
             world.close()
     print(f"{len(specs)} floor plans (no record: one object of each movable type)")
     print(f"  spec from the layout files: {_stats(specs)}")
@@ -89,6 +98,10 @@ def main() -> None:
     print(
         f"  cells the agent can stand on: median {100 * statistics.median(usable):.1f}%, "
         f"least {100 * min(usable):.1f}%"
+    )
+    print(
+        f"  ALFRED's interaction poses the agent can stand on and reach from its start: "
+        f"{poses_ok} of {poses} ({100 * poses_ok / max(poses, 1):.1f}%)"
     )
     records = load_records(args.dataset)
     t = time.perf_counter()
