@@ -82,7 +82,9 @@ def _warm_meaning() -> None:
             meaning.warm_up()
 
     if embedding.runtime() is not None:
-        threading.Thread(target=load, name="meaning-warm-up", daemon=True).start()
+        # not a daemon: a process that ends while the runtime is loading waits for it, since
+        # native code torn down mid-load aborts the process
+        threading.Thread(target=load, name="meaning-warm-up").start()
 
 
 def _setup(cfg: SuiteEvalConfig, scene: str) -> dict[str, Any]:
