@@ -100,8 +100,7 @@ def test_nothing_below_a_basin_reaches_into_it_in_all_120(plans) -> None:
                 if f.type not in ("Cabinet", "Drawer") or f.position[2] >= bottom:
                     continue
                 top = f.position[2] + f.size[2]
-                overlap = polygon_distance(_rect(f).mean(axis=0, keepdims=True), _rect(basin))
-                inside = bool(overlap[0] == 0.0) or _overlap(_rect(f), _rect(basin)) > 0.01
+                inside = _overlap(_rect(f), _rect(basin)) > 0.01
                 assert not inside or top <= bottom + 0.01, (name, f.id, basin.id, top, bottom)
     assert basins >= 90
 

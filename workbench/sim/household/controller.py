@@ -357,7 +357,7 @@ class Controller(SceneQueries):
             # open one that is closed; holding something, one with room for it if any has
             shut = [f for f in cands if not self.state.furniture[f].open]
             held = self.state.held
-            roomy = [f for f in shut if held is not None and self.has_room(f, held)]
+            roomy = [f for f in shut if self.has_room(f, held)] if held is not None else []
             cands = roomy or shut or cands
             if self._missed is not None:
                 # the one the robot is looking into: it came to see something there and could not

@@ -296,6 +296,12 @@ def _snap(deg: float) -> float:
     return float((round(deg / 90.0) * 90) % 360)
 
 
+def _overlap(a: Sequence[float], b: Sequence[float], margin: float) -> bool:
+    """Whether two footprints ``(x0, y0, x1, y1)`` overlap by more than ``margin`` on both
+    axes."""
+    return min(a[2], b[2]) - max(a[0], b[0]) > margin and min(a[3], b[3]) - max(a[1], b[1]) > margin
+
+
 @dataclass
 class _Item:
     """A furniture piece being laid out (world frame, before validation)."""
@@ -501,10 +507,7 @@ class _Layout:
             for it in self.items:
                 if it.type not in SURFACES or it.home is None:
                     continue
-                r = it.rect()
-                if min(r[2], sr[2]) - max(r[0], sr[0]) <= 0.01 or (
-                    min(r[3], sr[3]) - max(r[1], sr[1]) <= 0.01
-                ):
+                if not _overlap(it.rect(), sr, 0.01):
                     continue
                 f, right = it.axes()
                 corners = [np.array([x, y]) for x in (sr[0], sr[2]) for y in (sr[1], sr[3])]
@@ -530,10 +533,7 @@ class _Layout:
             for it in self.items:
                 if it.type in BASINS or it.type in SURFACES or it.z >= basin.z:
                     continue
-                r = it.rect()
-                if min(r[2], br[2]) - max(r[0], br[0]) <= 0.01 or (
-                    min(r[3], br[3]) - max(r[1], br[1]) <= 0.01
-                ):
+                if not _overlap(it.rect(), br, 0.01):
                     continue
                 below = basin.z - 0.005 - it.z
                 if it.top() > basin.z + 0.005 and below >= min(0.25, 0.5 * it.height):
@@ -603,10 +603,7 @@ class _Layout:
             z0, z1 = it.band()
             if z1 <= top - 0.04 or z0 >= top - 0.01:
                 continue
-            r = it.rect()
-            if min(r[2], box[2]) - max(r[0], box[0]) > 0.02 and (
-                min(r[3], box[3]) - max(r[1], box[1]) > 0.02
-            ):
+            if _overlap(it.rect(), box, 0.02):
                 return True
         return False
 
@@ -649,10 +646,7 @@ class _Layout:
                 (za0, za1), (zb0, zb1) = ia.band(), ib.band()
                 if za1 <= zb0 + 0.01 or zb1 <= za0 + 0.01:
                     continue
-                ra, rb = ia.rect(), ib.rect()
-                if min(ra[2], rb[2]) - max(ra[0], rb[0]) > 0.01 and (
-                    min(ra[3], rb[3]) - max(ra[1], rb[1]) > 0.01
-                ):
+                if _overlap(ia.rect(), ib.rect(), 0.01):
                     for it in (ia, ib):
                         if not it.anchored:
                             it.width = max(0.3, it.width * 0.6)
@@ -677,10 +671,7 @@ class _Layout:
                 low = host.band()[0]
                 if not (it.z < low - 0.1 and it.top() > low + 0.01):
                     continue
-                r, hr = it.rect(), host.rect()
-                if min(r[2], hr[2]) - max(r[0], hr[0]) > 0.01 and (
-                    min(r[3], hr[3]) - max(r[1], hr[1]) > 0.01
-                ):
+                if _overlap(it.rect(), host.rect(), 0.01):
                     it.height = low - 0.005 - it.z
 
     def clear_floor(self) -> None:

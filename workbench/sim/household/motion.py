@@ -20,14 +20,12 @@ from workbench.sim.bullet_scene import DT
 from workbench.sim.frames import FrameEmitter
 from workbench.sim.household.camera import camera_basis
 from workbench.sim.household.navigation import HEAD_OFFSET
-from workbench.sim.household.scene import KitchenScene, quat_yaw
+from workbench.sim.household.scene import JOINT_SPEED, KitchenScene, quat_yaw
 from workbench.sim.state import WorldState
 
 TURN_SPEED = math.pi
 """Nominal turning speed (rad/s) for the episode clock."""
 TURN_STEP = math.radians(20.0)
-JOINT_SPEED = 2.5
-"""How fast a door swings (rad/s) or a drawer slides (m/s), as its motor would drive it."""
 SETTLE_STEPS = 24
 
 
@@ -200,7 +198,7 @@ class Mover(FrameEmitter):
         start = scene.joint_position(fid)
         ticks = max(1, math.ceil(abs(target - start) / (JOINT_SPEED * DT)))
         for k in range(1, ticks + 1):
-            scene.set_joint(fid, start + (target - start) * k / ticks)
+            scene.set_joint(fid, start + (target - start) * k / ticks, hold=False)
             for link, rels in link_riders.items():
                 self._apply_rel(fur.body, link, rels)
             self.advance(DT)

@@ -45,6 +45,9 @@ OBJECT_DYNAMICS = {
 }
 """Contact and damping settings of every object body."""
 
+JOINT_SPEED = 2.5
+"""How fast a door's motor swings it (rad/s), or a drawer's slides it (m/s)."""
+
 
 def object_body(client: BulletClient, col: int, vis: int, accents: list[int], position) -> int:
     """A static object body: its collision and visual shape, and each accent's visual shape on
@@ -246,11 +249,7 @@ class KitchenScene:
         c = self.client
         pieces = [(f.body, [-1, *range(c.getNumJoints(f.body))]) for f in self.furniture.values()]
         for i, (a, links_a) in enumerate(pieces):
-            moving_a = links_a[1:]
             for b, links_b in pieces[i + 1 :]:
-                moving_b = links_b[1:]
-                if not moving_a and not moving_b:
-                    continue
                 for la in links_a:
                     for lb in links_b:
                         if la >= 0 or lb >= 0:
@@ -584,15 +583,16 @@ class KitchenScene:
             return 0.0
         return float(self.client.getJointState(fur.body, fur.joint)[0])
 
-    def set_joint(self, fid: str, value: float) -> None:
-        """Put a door/drawer at ``value`` and hold it there with its motor."""
+    def set_joint(self, fid: str, value: float, hold: bool = True) -> None:
+        """Put a door/drawer at ``value`` and (``hold``) hold it there with its motor."""
         fur = self.furniture[fid]
         if fur.joint is None:
             return
         self.client.resetJointState(fur.body, fur.joint, value, 0.0)
-        self.hold_joint(fid, value)
+        if hold:
+            self.hold_joint(fid, value)
 
-    def hold_joint(self, fid: str, value: float, max_velocity: float = 2.5) -> None:
+    def hold_joint(self, fid: str, value: float, max_velocity: float = JOINT_SPEED) -> None:
         fur = self.furniture[fid]
         if fur.joint is None:
             return
