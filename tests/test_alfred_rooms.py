@@ -225,14 +225,60 @@ def test_record_objects_start_at_their_poses_in_the_receptacle_that_holds_them(s
             near += d <= 0.1
             in_parent += parent == spec.candidates[0]
             assert parent in spec.candidates, (rec.id, oid)
-    # measured on this sample: 70% within 0.1 m (most of the rest at the back of low cabinets,
-    # drawers and fridges, which hold things only at their front, or beside a crowded spot),
-    # 92.5% in the receptacle of their pose
-    assert total > 500 and near / total >= 0.67 and in_parent / total >= 0.91, (
+    # measured on this sample: 71.4% within 0.1 m (most of the rest where a piece was cut back
+    # from a neighbour or from the floor the agent walks, or beside a crowded spot), 92.8% in the
+    # receptacle of their pose
+    assert total > 500 and near / total >= 0.70 and in_parent / total >= 0.91, (
         near,
         in_parent,
         total,
     )
+
+
+def test_cabinets_fridges_and_drawers_hold_things_through_their_whole_depth(plans) -> None:
+    from workbench.sim.household.furniture import build_furniture_model
+
+    seen = set()
+    for b in plans.values():
+        for f in b.spec.furniture:
+            if f.type not in ("Cabinet", "Fridge", "Drawer") or f.type in seen:
+                continue
+            seen.add(f.type)
+            model = build_furniture_model(f)
+            w, d, _h = f.size
+            for r in model.regions:
+                # a region reaches from just behind the front to just before the back wall
+                assert r.size[0] >= d - 0.17, (b.spec.id, f.id, r.name, r.size, f.size)
+            if f.type == "Drawer":  # and a drawer comes out as far as what it holds
+                assert f.articulation.travel >= d - 0.06
+    assert seen == {"Cabinet", "Fridge", "Drawer"}
+
+
+def test_what_lies_on_a_top_is_on_it_not_in_the_drawer_below() -> None:
+    """An object recorded at a dresser's or a counter's top, over a drawer, is on the top; one
+    recorded lower, in the drawer."""
+    on_top = 0
+    for rec in sample(load_records(DATA), 200):
+        room = built_room(RoomLayout.model_validate(record_task(rec).layout))
+        fur = {f.id: f for f in room.spec.furniture}
+        tops = [f for f in fur.values() if f.type in ("Dresser", "CounterTop", "Desk")]
+        drawers = [f for f in fur.values() if f.type == "Drawer"]
+        for o in room.spec.objects:
+            parent = fur[o.candidates[0]]
+            for top in tops:
+                under = [
+                    dr
+                    for dr in drawers
+                    if _footprint_distance(dr, o.at[:2]) == 0.0
+                    and _footprint_distance(top, o.at[:2]) == 0.0
+                ]
+                if not under:
+                    continue
+                surface = top.position[2] + top.size[2]
+                if o.at[2] >= surface - 0.01:
+                    assert parent.type != "Drawer", (rec.id, o.id, parent.id, top.id)
+                    on_top += 1
+    assert on_top >= 20
 
 
 def test_the_agent_starts_at_init_action(sampled) -> None:

@@ -81,9 +81,6 @@ BASINS = ("Sink", "SinkBasin", "Faucet", "Bathtub", "BathtubBasin")
 AGENT_HEIGHT = 1.4
 """The agent's body height: pieces whose base is above it (wall cabinets) hang over its head."""
 
-DEEP_FROM = 1.0
-"""A cabinet hanging this high (or higher) holds things to its back, where the agent's eye
-(1.5 m) still sees them when it is open; a lower one only at its front, as the hand-made rooms'."""
 
 SEGMENT_PAD = 0.2
 """How far a counter segment reaches around the objects it is built for (the widest object's
@@ -745,11 +742,17 @@ class _Layout:
                     max(abs(off @ f) - it.depth / 2, 0.0), max(abs(off @ r) - 1.5, 0.0)
                 )
                 d = min(d, far + 0.05)  # a piece that holds it, first
-            below = it.z - 0.05 - y  # the receptacle starts above the object
-            inside = rules.is_openable(it.type) and d < 0.15 and it.z - 0.05 <= y <= it.top() + 0.05
+            below = max(it.z - 0.05 - y, 0.0)  # the receptacle starts above the object
             over = y - it.top()  # below a top by more than an object's size: under it, not on it
             far = 0.3 * abs(over) if over > -0.15 else 3.0 * abs(over)
-            score = 2.0 * d + (0.0 if inside else max(below, 0.0) * 3 + far)
+            if rules.is_openable(it.type):
+                if d < 0.15 and it.z - 0.05 <= y <= it.top() + 0.05:
+                    # in it; barely, when the object lies at its top (on the piece over it, as
+                    # on a dresser over its drawers)
+                    below, far = 0.0, max(0.0, over + 0.02)
+                else:
+                    far += 1.0  # what lies on a closed drawer or cabinet lies on what is there
+            score = 2.0 * d + 3.0 * below + far
             if score < best - 1e-9:
                 best, best_k = score, k
         return best_k
@@ -771,8 +774,10 @@ def _furniture_entry(it: _Item) -> dict[str, Any]:
         d["regions"] = it.proto["regions"]
     shelves = [s for s in d.get("shelves") or [] if s < it.height - 0.05]
     d["shelves"] = shelves
-    if d.get("model") == "cabinet" and it.z >= DEEP_FROM:
-        d["deep"] = True  # ALFRED's objects lie at the back of a wall cabinet too
+    if d.get("model") == "cabinet":
+        d["deep"] = True  # ALFRED's objects lie at the back of its cabinets and fridges too
+    if d.get("model") == "drawer":  # and its drawers open to show all they hold
+        d["articulation"] = dict(d["articulation"]) | {"travel": round(it.depth - 0.05, 3)}
     return d | {
         "type": it.type,
         "id": it.id,

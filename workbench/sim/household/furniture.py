@@ -184,12 +184,13 @@ def _drawer(spec: FurnitureSpec) -> FurnitureModel:
     if spec.regions is not None:
         regions = regions_from_spec(spec.regions)
     else:
-        span = min(travel, dd) - 0.12
+        front = 0.04  # behind the drawer's front wall; as deep as it comes out
+        span = min(travel, dd) - 0.02 - front
         regions = [
             RegionModel(
                 "drawer",
                 "drawer",
-                (d / 2 - 0.1 - span / 2, 0.0, 0.01),
+                (d / 2 - front - span / 2, 0.0, 0.01),
                 (span, wl - 0.04),
                 dh - 0.02,
                 True,
