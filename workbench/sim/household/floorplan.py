@@ -87,8 +87,13 @@ SEGMENT_PAD = 0.2
 half footprint and the top's inset)."""
 
 CLEAR = 0.27
-"""How near a piece may come to a reachable cell: the agent's radius (0.2) and what handles and
-fronts stick out (0.07), since in AI2-THOR nothing stands where its agent can stand."""
+"""How near a piece with doors or drawers may come to a reachable cell: the agent's radius (0.2)
+and what handles and fronts stick out (0.07), since in AI2-THOR nothing stands where its agent
+can stand."""
+
+PLAIN_CLEAR = 0.21
+"""How near a piece with nothing sticking out (a counter, a table, a bed) may come to one: the
+agent's radius and the floor grid's margin (``floor_grid.MARGIN``)."""
 
 _ID = re.compile(r"^([A-Za-z]+)\|([-+]?[0-9.]+)\|([-+]?[0-9.]+)\|([-+]?[0-9.]+)(?:\|(\w+))?$")
 
@@ -673,9 +678,9 @@ class _Layout:
 
     def clear_floor(self) -> None:
         """No piece reaches onto the floor ALFRED's agent stands on: a piece below the agent's
-        head that comes closer than :data:`CLEAR` to a reachable cell is cut back on the side
-        that loses least, keeping it within 0.1 m of the point ALFRED gives for it and at least
-        0.25 m deep and wide (a cell it cannot clear that way stays blocked)."""
+        head that comes closer than :data:`CLEAR` (:data:`PLAIN_CLEAR` with no doors or drawers)
+        to a reachable cell is cut back on the side that loses least, keeping it within 0.1 m of
+        the point ALFRED gives for it and at least 0.25 m deep and wide (a cell it cannot clear that way stays blocked)."""
         cells = self.cells
         if not len(cells):
             return
@@ -684,25 +689,28 @@ class _Layout:
                 continue  # over the head; a basin keeps the size its things need
             keep = it.home if it.home is not None else it.xy
             box = list(it.rect())
+            clear = CLEAR if it.proto.get("articulation") else PLAIN_CLEAR
             for _ in range(len(cells)):
                 dx = np.maximum(np.maximum(box[0] - cells[:, 0], cells[:, 0] - box[2]), 0.0)
                 dy = np.maximum(np.maximum(box[1] - cells[:, 1], cells[:, 1] - box[3]), 0.0)
-                near = np.nonzero(np.hypot(dx, dy) < CLEAR - 1e-6)[0]
+                near = np.nonzero(np.hypot(dx, dy) < clear - 1e-6)[0]
                 best = None
                 for k in near:
                     c = cells[k]
                     for side, edge in (
-                        (2, c[0] - CLEAR),
-                        (0, c[0] + CLEAR),
-                        (3, c[1] - CLEAR),
-                        (1, c[1] + CLEAR),
+                        (2, c[0] - clear),
+                        (0, c[0] + clear),
+                        (3, c[1] - clear),
+                        (1, c[1] + clear),
                     ):
                         trial = list(box)
                         trial[side] = edge
                         axis = side % 2
-                        if trial[2 + axis] - trial[axis] < 0.25 or not (
-                            trial[axis] - 0.07 <= keep[axis] <= trial[2 + axis] + 0.07
-                        ):
+                        off = np.maximum(
+                            np.maximum(np.asarray(trial[:2]) - keep, keep - np.asarray(trial[2:])),
+                            0.0,
+                        )
+                        if trial[2 + axis] - trial[axis] < 0.25 or math.hypot(*off) > 0.09:
                             continue
                         if trial[side] * (1 if side < 2 else -1) < box[side] * (
                             1 if side < 2 else -1
