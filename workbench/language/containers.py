@@ -38,7 +38,7 @@ class ContainerReading(Reading):
                         f"'{m.phrase} with {o.phrase}' → the {m.phrase} carries the {o.phrase}"
                     )
                     return o, m, "strong"
-            if m.prep in ("in", "on") and i > 0 and self.clause(m).kind != "take":
+            if m.prep in ("in", "on") and i > 0 and self.clause(m).kind not in ("take", "where"):
                 hit = self._put_in_then_moved(i, slicing)
                 if hit:
                     return hit

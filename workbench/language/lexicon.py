@@ -150,6 +150,6 @@ accompaniment (with), part-of (of)."""
 
 LOCATIVE_NOUNS: frozenset[str] = (
     words("""back top bottom side edge end corner front middle center centre part inside surface lid
-    shelf-top left right rear base half area spot section tier level""")
+    shelf-top left right rear base half area spot section tier level door compartment interior""")
 )
 """Nouns that name a part of a place ("the back of the toilet") and are transparent."""

@@ -104,15 +104,24 @@ class PlacingReading(StateReading, TaskReading):
         for j, w in self.has_word(_TWO_WORDS):
             if w != "all" or toks[j + 1 : j + 2] == ["the"]:
                 return f"'{w}' → two of them"
+        for j in range(1, len(toks) - 1):
+            # "put a mug in the sink and then the other one": the second of a pair
+            if toks[j : j + 2] in (["other", "one"], ["other", "ones"]) and any(
+                m.end <= j and m.prep is None for m in objs
+            ):
+                return "'the other one' → the second of two"
         for j in range(len(toks) - 2):
             if toks[j : j + 3] == ["one", "at", "a"]:
                 return "'one at a time' → two of them"
         return None
 
     def _indefinite(self, m: Mention) -> bool:
-        """ "*a* pencil", "*another* fork": a new one; "*the* mug" again is the same mug."""
+        """ "*a* pencil", "*another* fork", "the *other* mug": a new one; "*the* mug" again is the
+        same mug."""
         j = m.start - 1
         while j >= 0 and (self.tokens[j] in m.modifiers or self.tokens[j] in ADJECTIVES):
+            if self.tokens[j] in ("other", "second"):
+                return True
             j -= 1
         return j >= 0 and self.tokens[j] in ("a", "an", "another", "second", "one", "more")
 
@@ -128,7 +137,7 @@ class PlacingReading(StateReading, TaskReading):
             ]
 
         after = places_after(max(m.end, o.end)) or places_after(m.end)
-        return after[0] if after else self.destination("Stack", o, exclude=(m,))
+        return self.as_place(after[0]) if after else self.destination("Stack", o, exclude=(m,))
 
     def _stacked(
         self, o: Mention, m: Mention, slicing: bool, cut_in: bool = False, parent: str = ""

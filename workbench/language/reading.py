@@ -8,7 +8,7 @@ place is where it must end up, which places only say where it is now.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from workbench.language import affordances as af
 from workbench.language import lexicon as lx
@@ -49,6 +49,15 @@ _WHERE_IT_IS = lx.words(
 )
 """Words between an object and the place that says where it is now ("the apple that you found
 in the fridge")."""
+_WHERE_VERBS = lx.words("is was are were sits sat lies lay stands stood rests")
+_WHERE_PARTICIPLES = lx.words("sitting lying located kept stored found standing resting")
+"""How a clause set off by commas starts when it only says where a thing is."""
+_ENCLOSING = ("Fridge", "Cabinet", "Microwave", "Safe")
+"""Closed receptacles with shelves inside them: a shelf named with one is part of it."""
+_LINKS = lx.words("of in inside within on onto the a an its their ,")
+"""Words that may join a shelf to the container it is part of."""
+_INNER_PARTS = lx.words("inside interior bottom underside")
+"""Parts of a counter that are its cupboards ("in the bottom of the counter")."""
 
 
 @dataclass
@@ -60,7 +69,8 @@ class Clause:
     end: int
     verb: str = ""
     kind: str = "put"
-    """``take``, ``put``, ``state``, ``examine`` or ``toggle`` (``put`` when there is no verb)."""
+    """``take``, ``put``, ``state``, ``examine`` or ``toggle`` (``put`` when there is no verb);
+    ``where`` for a clause set off by commas that only says where a thing is."""
 
 
 class Reading:
@@ -89,8 +99,19 @@ class Reading:
         out: list[Clause] = []
         for a, b in zip(cuts, cuts[1:], strict=False):
             if b > a:
-                out.append(self._classify(Clause(index=len(out), start=a, end=b)))
+                c = Clause(index=len(out), start=a, end=b)
+                out.append(replace(c, kind="where") if self._says_where(a) else self._classify(c))
         return out or [Clause(0, 0, len(toks))]
+
+    def _says_where(self, a: int) -> bool:
+        """ "the apple*, which is in the fridge,* ...", "the mug*, sitting in the sink,* ...": a
+        clause set off by a comma that only says where a thing is now."""
+        toks = self.tokens[a : a + 3]
+        if toks[:1] != [","] or len(toks) < 2:
+            return False
+        if toks[1] in _WHERE_PARTICIPLES:
+            return True
+        return toks[1] in ("which", "that", "who") and len(toks) == 3 and toks[2] in _WHERE_VERBS
 
     def _is_verb_at(self, j: int) -> bool:
         w = self.tokens[j]
@@ -225,8 +246,56 @@ class Reading:
                 self.cues.append(
                     f"the knife is to be left {places[0].prep_word} the {places[0].phrase}"
                 )
-                return places[0].type
+                return self.as_place(places[0]).type
         return ""
+
+    # -- parts of places -------------------------------------------------------------------
+    def whole(self, m: Mention) -> Mention:
+        """The container a shelf is part of: "the bottom shelf *of the fridge*", "*in the
+        fridge* on the top shelf", "a shelf inside the cabinet"; any other place is itself."""
+        if m.candidates[:1] != ("Shelf",) or m not in self.mentions:
+            return m
+        k = self.mentions.index(m)
+        after = self.mentions[k + 1] if k + 1 < len(self.mentions) else None
+        before = self.mentions[k - 1] if k > 0 else None
+        if after is not None and after.prep in ("of", "in") and after.type in _ENCLOSING:
+            gap, whole = self.tokens[m.end : after.start - len(after.modifiers)], after
+        elif (
+            before is not None
+            and before.type in _ENCLOSING
+            and before.prep == "in"
+            and m.prep in ("on", "in")
+        ):
+            gap, whole = self.tokens[before.end : m.start - len(m.modifiers)], before
+        else:
+            return m
+        if not all(w in _LINKS or w in lx.PREPOSITIONS for w in gap):
+            return m
+        self.cues.append(f"the {m.phrase} is a shelf of the {whole.phrase} → in the {whole.type}")
+        return whole
+
+    def as_place(self, m: Mention) -> Mention:
+        """The receptacle a place phrase puts things in: the container a shelf is part of, the
+        cupboards of a counter when things go inside or under it ("in the bottom of the
+        counter")."""
+        w = self.whole(m)
+        counter = self.g.best("CounterTop")
+        if w.type != counter:
+            return w
+        j = w.start - 1
+        while j >= 0 and self.tokens[j] in lx.DETERMINERS:
+            j -= 1
+        part = self.tokens[j - 1] if j > 0 and self.tokens[j] == "of" else ""
+        inside = w.prep_word in ("inside", "inside of", "within") or (
+            w.prep == "in" and part in _INNER_PARTS
+        )
+        if not inside:
+            return w
+        cabinet = self.g.best("Cabinet", "Drawer")
+        self.cues.append(
+            f"'{w.prep_word} the {part + ' of the ' if part else ''}{w.phrase}' → its {cabinet}"
+        )
+        return replace(w, type=cabinet, candidates=(cabinet,))
 
     # -- places ----------------------------------------------------------------------------
     def intermediates(self) -> list[tuple[str, Mention]]:
@@ -237,13 +306,15 @@ class Reading:
             for m in self.mentions
             if self.is_place(m)
             and m.prep in DEST_ROLES
-            and self.clause(m).kind != "take"
+            and self.clause(m).kind not in ("take", "where")
             and m.type not in af.MOVABLE_RECEPTACLES
         ]
         out: list[tuple[str, Mention]] = []
         for k, m in enumerate(dests[:-1]):
             if not any(
-                self.clause(d).index > self.clause(m).index and d.type != m.type
+                self.clause(d).index > self.clause(m).index
+                and d.type != m.type
+                and self.whole(d) is not m
                 for d in dests[k + 1 :]
             ):
                 continue
@@ -261,7 +332,9 @@ class Reading:
             if m is target or m in exclude or not self.is_place(m) or m.prep not in DEST_ROLES:
                 continue
             c = self.clause(m)
-            if c.kind == "examine" or (c.kind == "take" and m.prep_word not in DIRECTIONAL):
+            if c.kind in ("examine", "where") or (
+                c.kind == "take" and m.prep_word not in DIRECTIONAL
+            ):
                 continue  # "take the mug *in the sink*" says where it is
             if tool and m.type == tool:
                 appliance.append(m)
@@ -283,7 +356,7 @@ class Reading:
         if not cands:
             return None
         last = max(self.clause(m).index for m in cands)
-        return next(m for m in cands if self.clause(m).index == last)
+        return self.as_place(next(m for m in cands if self.clause(m).index == last))
 
     def _names_where_it_is(self, target: Mention, first: Mention, second: Mention) -> bool:
         """ "the mug *in the sink* on the counter": a place right after the object, followed by
@@ -310,18 +383,20 @@ class Reading:
         if target is None:
             return ""
         tc = self.clause(target)
-        for m in self.mentions:
+        for k, m in enumerate(self.mentions):
+            whole = self.whole(m)
+            if whole.start > m.start:  # "from the top shelf of the fridge": out of the fridge
+                m = replace(m, type=whole.type, phrase=whole.phrase)
             if m.start < target.end or m.type not in af.OPENABLE or not self.is_place(m):
                 continue
-            between = self.mentions[self.mentions.index(target) + 1 : self.mentions.index(m)]
+            between = self.mentions[self.mentions.index(target) + 1 : k]
             if any(self.is_object(b) for b in between):
                 return ""  # the place belongs to another object
             taken_from = m.prep == "from"
-            where_it_is = (
-                m.prep == "in"
-                and m.prep_word not in DIRECTIONAL
-                and tc.kind == "take"
-                and self.clause(m).index == tc.index
+            mc = self.clause(m)
+            where_it_is = m.prep == "in" and (
+                (m.prep_word not in DIRECTIONAL and tc.kind == "take" and mc.index == tc.index)
+                or (mc.kind == "where" and mc.index == tc.index + 1)
             )
             if taken_from or where_it_is:
                 self.cues.append(
@@ -337,10 +412,10 @@ class Reading:
         things go in the bin, "put it back" returns it, "put away" stows it, else the counter."""
         for m in self.mentions:
             if m.prep == "under" and self.is_place(m):
-                if m.type == self.g.best("SinkBasin"):
+                if m.type in (self.g.best("SinkBasin"), self.g.best("CounterTop")):
                     return self.g.best(
                         "Cabinet", "CounterTop"
-                    ), "'under the sink' → the cabinet below it"
+                    ), f"'under the {m.phrase}' → the cabinet below it"
                 return m.type, f"'under the {m.phrase}' → {m.type}"
         toks = self.tokens
         bin_ = self.g.best("GarbageCan")

@@ -13,6 +13,9 @@ from workbench.language.containers import ContainerReading
 from workbench.language.mentions import Mention
 from workbench.language.reading import APPLIANCE_OF, DEST_ROLES
 
+_RUN = lx.words("run runs ran running")
+"""Running water over a thing, or a thing under the running tap, rinses it."""
+
 
 class StateReading(ContainerReading):
     """The state change asked for, and a container that carries the object into its appliance."""
@@ -35,6 +38,8 @@ class StateReading(ContainerReading):
                 found.append((m.start, "Heat", "the microwave is switched on → heat"))
             if c.kind == "toggle" and m.type == "Faucet":
                 found.append((m.start, "Clean", "the water is turned on → clean"))
+            elif m.type == "Faucet" and _RUN & set(self.tokens[c.start : c.end]):
+                found.append((m.start, "Clean", f"'{m.phrase}' runs over it → rinse it"))
         found += [
             (m.start, typ, f"it goes into the {m.phrase} and then on elsewhere → {typ.lower()}")
             for typ, m in self.intermediates()
