@@ -218,6 +218,13 @@ COUNTS = [
     ("Put all the pencils in the drawer", "Pick Two", "Pencil"),
     ("Put the apples in the bowl one at a time", "Pick Two", "Apple"),
     ("Place one vase on the table", "Pick", "Vase"),
+    # "the other" names the second of a pair once one has been named
+    ("Put a pen in the drawer and the other pen on the desk", "Pick Two", "Pen"),
+    ("Carry one candle to the shelf, then the other one", "Pick Two", "Candle"),
+    ("Set the bowl on the table and then the second bowl", "Pick Two", "Bowl"),
+    ("Grab the other pen and put it in the drawer", "Pick", "Pen"),
+    ("Put the pen in the drawer next to the other pen", "Pick", "Pen"),
+    ("Set the bowl on the second shelf", "Pick", "Bowl"),
 ]
 
 
@@ -303,6 +310,113 @@ def test_interpret_records_its_evidence() -> None:
     assert a.parent_target == "CounterTop"
     assert any("names where it is now" in c for c in a.cues)
     assert {m.type for m in a.mentions} >= {"Mug", "SinkBasin", "CounterTop"}
+
+
+# (instruction, destination, source): where things go and come from when a place is named by
+# its position or by a part of it — sentences written for this test
+PLACES = [
+    # an ordinal counted from an end says which shelf, not where the thing comes from
+    ("Set the candle on the third from the top shelf.", "Shelf", ""),
+    ("Put the bowl in the second from the left cabinet.", "Cabinet", ""),
+    ("Leave the book on the second shelf from the bottom.", "Shelf", ""),
+    ("Take the pen from the bottom drawer and put it on the bed.", "Bed", "Drawer"),
+    ("Move the watch from the top shelf to the dresser.", "Dresser", ""),
+    # a shelf of a closed container is inside it
+    ("Put the egg on the lowest shelf of the fridge.", "Fridge", ""),
+    ("Set the lettuce in the refrigerator on the middle shelf.", "Fridge", ""),
+    ("Put the bowl on a shelf inside the cupboard.", "Cabinet", ""),
+    (
+        "Get the tomato from the top shelf of the fridge and set it on the table.",
+        "DiningTable",
+        "Fridge",
+    ),
+    ("Put the wine bottle in the door of the fridge.", "Fridge", ""),
+    # a shelf that only stands near a container is a shelf
+    ("Put the vase on the shelf beside the fridge.", "Shelf", ""),
+    ("Put the cd on the top shelf of the bookcase.", "Shelf", ""),
+    ("Put the pencil in the top drawer of the desk.", "Drawer", ""),
+    # things go inside or under a counter in its cupboard
+    ("Put the pot under the kitchen counter.", "Cabinet", ""),
+    ("Store the pan inside the counter.", "Cabinet", ""),
+    ("Stow the bowl in the lower inside of the island.", "Cabinet", ""),
+    ("Set the mug down on the counter.", "CounterTop", ""),
+    ("Drop the peel in the bin under the counter.", "GarbageCan", ""),
+]
+
+
+@pytest.mark.parametrize(("text", "place", "source"), PLACES, ids=[p[0][:40] for p in PLACES])
+def test_places_named_by_position_or_part(text: str, place: str, source: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.parent_target, a.source) == (place, source), a.cues
+
+
+# (instruction, task type, destination, source): a clause between commas that only says where
+# the thing is now is neither where it goes nor a place it passes through
+WHERE_CLAUSES = [
+    ("Move the potato, which is in the fridge, to the counter.", "Pick", "CounterTop", "Fridge"),
+    ("Set the cup, sitting in the sink, on the shelf.", "Pick", "Shelf", ""),
+    ("Bring the spoon, which was lying in the bowl, to the drawer.", "Pick", "Drawer", ""),
+    (
+        "Take the mug, which is in the microwave, and put it on the desk.",
+        "Pick",
+        "Desk",
+        "Microwave",
+    ),
+    # a comma before a second place the object really visits still reads a state change
+    ("Put the egg in the fridge, then on the table.", "Cool", "DiningTable", ""),
+    (
+        "Put the apple in the microwave, which warms it, then on the counter.",
+        "Heat",
+        "CounterTop",
+        "",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "place", "source"), WHERE_CLAUSES, ids=[w[0][:40] for w in WHERE_CLAUSES]
+)
+def test_a_clause_of_place_between_commas(text: str, task: str, place: str, source: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.parent_target, a.source) == (task, place, source), a.cues
+
+
+# (instruction, task type): running water rinses; a run that is not of water does nothing
+RUNNING_WATER = [
+    ("Run the ladle under the tap and hang it back in the drawer.", "Clean"),
+    ("Run some water over the plate, then put it in the cabinet.", "Clean"),
+    ("Hold the mug under running water and set it on the counter.", "Clean"),
+    ("Run over to the fridge and put the egg in it.", "Pick"),
+    ("Put the cup next to the water.", "Pick"),
+]
+
+
+@pytest.mark.parametrize(("text", "task"), RUNNING_WATER, ids=[r[0][:40] for r in RUNNING_WATER])
+def test_running_water_rinses(text: str, task: str) -> None:
+    assert interpret(text, VOCAB).task_type == task
+
+
+def test_furniture_words_fall_back_to_the_piece_that_serves() -> None:
+    bedroom = ["Watch", "CellPhone", "Dresser", "Bed", "Desk", "Drawer"]
+    with_side = [*bedroom, "SideTable"]
+    with_cabinet = [*bedroom, "Cabinet"]
+    kitchen = ["Egg", "Mug", "CounterTop", "Fridge", "Microwave", "Cabinet"]
+    # a nightstand is a side table where there is one, else the chest of drawers by the bed
+    assert interpret("Set the watch on the bedside table", bedroom).parent_target == "Dresser"
+    assert interpret("Set the watch on the bedside table", with_side).parent_target == "SideTable"
+    # an end table stands by a sofa: it does not become the chest of drawers
+    assert interpret("Put the phone on the end table", bedroom).parent_target == "SideTable"
+    # "cabinet" is a dresser only in a room without cabinets; "cupboard" never is
+    assert interpret("Put the phone on the cabinet", bedroom).parent_target == "Dresser"
+    assert interpret("Put the phone in the cabinet", with_cabinet).parent_target == "Cabinet"
+    assert interpret("Put the phone in the cupboard", bedroom).parent_target == "Cabinet"
+    # a table in a kitchen that has none is its counter; a table the kitchen has is the table
+    assert interpret("Leave the mug on the table", kitchen).parent_target == "CounterTop"
+    assert interpret("Leave the mug on the table", [*kitchen, "DiningTable"]).parent_target == (
+        "DiningTable"
+    )
+    assert interpret("Leave the mug on the dining table", kitchen).parent_target == "DiningTable"
+    assert interpret("Put the pen on the writing table", VOCAB).parent_target == "Desk"
 
 
 # -- self-QA and plans ------------------------------------------------------------------------
