@@ -66,6 +66,8 @@ def test_descriptive_phrases_are_found_by_their_shape(text: str, phrases: list[s
         "Use the knife to slice the bread.",  # a tool and its use, both named
         "Move the pot to the stove.",
         "Put two pencils in the drawer.",
+        "Set the potato that you microwaved on the plate.",  # the state it is in
+        "Put the cup you have just washed on the shelf.",
     ],
 )
 def test_named_things_and_place_clauses_are_left_to_the_word_reader(text: str) -> None:

@@ -396,6 +396,30 @@ def test_running_water_rinses(text: str, task: str) -> None:
     assert interpret(text, VOCAB).task_type == task
 
 
+# (instruction, task type, target, sliced): a state change named by a relative clause of the
+# thing ("the tomato that you sliced") or by a verb for warming food again
+DONE_STATES = [
+    ("Set the potato that you microwaved on the plate.", "Heat", "Potato", False),
+    ("Put the cup you have just washed on the shelf.", "Clean", "Cup", False),
+    ("Leave the lettuce that you diced in the fridge.", "Pick", "Lettuce", True),
+    ("Put the bread you chilled on the counter.", "Cool", "Bread", False),
+    ("Reheat the egg, then put it on the counter.", "Heat", "Egg", False),
+    ("Boil an egg and set it on the table.", "Heat", "Egg", False),
+    ("Thaw the bread and leave it on the plate.", "Heat", "Bread", False),
+    # a clause that says what was done with the thing, not to it, is no state change
+    ("Put the knife you cut the bread with in the sink.", "Pick", "Knife", False),
+    ("Put the mug that you used on the desk.", "Pick", "Mug", False),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "sliced"), DONE_STATES, ids=[d[0][:40] for d in DONE_STATES]
+)
+def test_a_state_change_done_to_the_thing(text: str, task: str, target: str, sliced: bool) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.object_sliced) == (task, target, sliced), a.cues
+
+
 def test_furniture_words_fall_back_to_the_piece_that_serves() -> None:
     bedroom = ["Watch", "CellPhone", "Dresser", "Bed", "Desk", "Drawer"]
     with_side = [*bedroom, "SideTable"]

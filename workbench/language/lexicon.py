@@ -33,7 +33,8 @@ def split_camel(name: str) -> str:
 # ---------------------------------------------------------------------------------------------
 HEAT_WORDS: frozenset[str] = (
     words("""heat heated heats heating hot warm warmed warming warms cook cooked cooking cooks
-    microwaved microwaving nuke nuked bake baked roast roasted toasted toasty steaming""")
+    microwaved microwaving nuke nuked bake baked roast roasted toasted toasty steaming reheat
+    reheated reheating boil boiled defrost defrosted defrosting thaw thawed""")
 )
 COOL_WORDS: frozenset[str] = (
     words("""chill chilled chilling chills cold cool cooled cooling cools refrigerate refrigerated

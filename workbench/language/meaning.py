@@ -164,6 +164,28 @@ def _is_location_clause(toks: list[tuple[str, int, int]], i: int) -> bool:
     return any(w in _WHERE for w in words[:2])
 
 
+_DONE_STATES = frozenset(
+    w
+    for w in lx.HEAT_WORDS | lx.COOL_WORDS | lx.CLEAN_WORDS | lx.SLICE_WORDS
+    if w.endswith("ed") and w != "iced"
+)
+"""Past forms of the state changes ("sliced", "rinsed", "microwaved")."""
+_AUXILIARIES = lx.words("have has had just already recently was were been")
+
+
+def _is_state_clause(toks: list[tuple[str, int, int]], i: int) -> bool:
+    """ "the tomato *that you sliced*", "the mug *you have rinsed*": a relative clause whose verb
+    is a state change done to the thing says what state it is in (like "the sliced tomato"), not
+    what it is, and stays for the rule-based reader."""
+    words = [t[0] for t in toks[i : i + 5]]
+    if words[:1] and words[0] in ("that", "which"):
+        words = words[1:]
+    if not words or words[0] not in _SUBJECTS:
+        return False
+    rest = [w for w in words[1:] if w not in _AUXILIARIES]
+    return bool(rest) and rest[0] in _DONE_STATES
+
+
 def find_phrases(instruction: str, named: frozenset[str] = frozenset()) -> list[Span]:
     """The descriptive phrases of an instruction, in order (no model needed).
 
@@ -187,7 +209,7 @@ def find_phrases(instruction: str, named: frozenset[str] = frozenset()) -> list[
         if not vague and w not in _CATEGORY_HEADS and w not in named:
             i += 1
             continue
-        if not vague and _is_location_clause(toks, i + 1):
+        if not vague and (_is_location_clause(toks, i + 1) or _is_state_clause(toks, i + 1)):
             i += 1
             continue
         start = i
