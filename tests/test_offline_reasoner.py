@@ -420,6 +420,39 @@ def test_a_state_change_done_to_the_thing(text: str, task: str, target: str, sli
     assert (a.task_type, a.object_target, a.object_sliced) == (task, target, sliced), a.cues
 
 
+# (instruction, task type, target, container, destination): a thing put into an appliance and
+# taken out again only visits it; a container's name used as a verb puts the thing in it
+VISITS_AND_CONTAINER_VERBS = [
+    ("Set the egg in the microwave and then take it out.", "Heat", "Egg", "", "CounterTop"),
+    ("Put the mug in the fridge, remove it, and set it on the desk.", "Cool", "Mug", "", "Desk"),
+    ("Leave the potato in the fridge.", "Pick", "Potato", "", "Fridge"),
+    ("Put the apple in the fridge and take the egg out.", "Pick", "Apple", "", "Fridge"),
+    ("Take the egg out of the fridge and put it in the sink.", "Pick", "Egg", "", "SinkBasin"),
+    ("Box the cell phone and put it on the bed.", "Stack", "CellPhone", "Box", "Bed"),
+    ("Please box up the keys, then leave them on the desk.", "Stack", "KeyChain", "Box", "Desk"),
+    ("Plate a slice of apple and set it on the counter.", "Stack", "Apple", "Plate", "CounterTop"),
+    ("Carry the box to the armchair.", "Pick", "Box", "", "ArmChair"),
+    ("Put the plate on the shelf.", "Pick", "Plate", "", "Shelf"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "container", "place"),
+    VISITS_AND_CONTAINER_VERBS,
+    ids=[v[0][:40] for v in VISITS_AND_CONTAINER_VERBS],
+)
+def test_visits_and_container_verbs(
+    text: str, task: str, target: str, container: str, place: str
+) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target, a.parent_target) == (
+        task,
+        target,
+        container,
+        place,
+    ), a.cues
+
+
 def test_furniture_words_fall_back_to_the_piece_that_serves() -> None:
     bedroom = ["Watch", "CellPhone", "Dresser", "Bed", "Desk", "Drawer"]
     with_side = [*bedroom, "SideTable"]
