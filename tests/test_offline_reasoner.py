@@ -222,7 +222,10 @@ COUNTS = [
     ("Put a pen in the drawer and the other pen on the desk", "Pick Two", "Pen"),
     ("Carry one candle to the shelf, then the other one", "Pick Two", "Candle"),
     ("Set the bowl on the table and then the second bowl", "Pick Two", "Bowl"),
+    ("Put one candle on the shelf, then a second one", "Pick Two", "Candle"),
     ("Grab the other pen and put it in the drawer", "Pick", "Pen"),
+    ("Set the candle next to the other one", "Pick", "Candle"),
+    ("Put the candle on the second one of the shelves", "Pick", "Candle"),
     ("Put the pen in the drawer next to the other pen", "Pick", "Pen"),
     ("Set the bowl on the second shelf", "Pick", "Bowl"),
 ]
@@ -442,6 +445,33 @@ VISITS_AND_CONTAINER_VERBS = [
     ids=[v[0][:40] for v in VISITS_AND_CONTAINER_VERBS],
 )
 def test_visits_and_container_verbs(
+    text: str, task: str, target: str, container: str, place: str
+) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target, a.parent_target) == (
+        task,
+        target,
+        container,
+        place,
+    ), a.cues
+
+
+# (instruction, task type, target, container, destination): what a container to be moved holds,
+# said by a relative clause or by a "with" phrase set off by commas
+CARRIED = [
+    ("Carry the mug that has a pen in it to the desk.", "Stack", "Pen", "Mug", "Desk"),
+    ("Set the bowl which holds an egg in the fridge.", "Stack", "Egg", "Bowl", "Fridge"),
+    ("Put the pan, with a spatula in it, on the stove.", "Stack", "Spatula", "Pan", "StoveBurner"),
+    # after a place the clause only says which one it is
+    ("Drop the pencil in the mug that holds the pen.", "Pick", "Pencil", "", "Mug"),
+    ("Put the spoon on the plate, with the fork.", "Pick", "Spoon", "", "Plate"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "container", "place"), CARRIED, ids=[c[0][:40] for c in CARRIED]
+)
+def test_what_a_moved_container_holds(
     text: str, task: str, target: str, container: str, place: str
 ) -> None:
     a = interpret(text, VOCAB)

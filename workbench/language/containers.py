@@ -13,7 +13,7 @@ from workbench.language import lexicon as lx
 from workbench.language.mentions import ADJECTIVES, NUMBER_WORDS, Mention
 from workbench.language.reading import DEST_ROLES, DIRECTIONAL, Reading
 
-_WITH_WORDS = ("with", "containing", "holding", "carrying")
+_WITH_WORDS = ("with", "containing", "holding", "carrying", "has", "holds", "contains", "carries")
 _CUT_VERBS = lx.words("slice cut chop dice")
 _CONTAINER_VERBS = lx.words("box plate")
 """Containers whose names are also verbs for putting a thing in or on them."""
@@ -243,6 +243,14 @@ class ContainerReading(Reading):
         out: list[Mention] = []
         for o in ms[i + 1 :]:
             gap = self.tokens[m.end : o.start]
+            after = self.tokens[o.end : o.end + 3]
+            if (
+                gap[:1] == [","]
+                and gap[1:2]
+                and gap[1] in _WITH_WORDS
+                and ("it" in after or "them" in after or after[:1] == ["inside"])
+            ):
+                gap = gap[1:]  # "the bowl, with an apple in it, ...": what it holds
             if "," in gap or len(gap) > 8:
                 break
             if self.is_place(o) and o.prep in ("on", "in", "at", "near"):
@@ -254,7 +262,7 @@ class ContainerReading(Reading):
                     w in lx.DETERMINERS
                     or w in ADJECTIVES
                     or w in lx.PREPOSITIONS
-                    or w in ("down", "that", "is", "has", "filled")
+                    or w in ("down", "that", "which", "is", "has", "filled")
                     or m.end + j in inner
                     for j, w in enumerate(gap[: max(k, 0)])
                 )

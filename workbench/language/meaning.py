@@ -62,6 +62,8 @@ _IMPERATIVES = lx.words(
     """put place bring take set carry move drop leave get grab pick turn open close heat cool warm
     chill wash rinse clean slice cut chop go walk examine look hold"""
 )
+_HOLDS = lx.words("has have holds hold contains contain carries carry")
+"""A relative clause with one of these says what the thing holds."""
 _SUBJECTS = lx.words("you you'd you'll youd people we i someone folks")
 _MODALS = lx.words("would could can might should will use used usually normally often")
 _WHERE = lx.words(
@@ -159,6 +161,14 @@ def _is_clause_start(toks: list[tuple[str, int, int]], i: int, vague: bool) -> b
     return w in ("used", "meant")
 
 
+def _says_what_it_holds(toks: list[tuple[str, int, int]], i: int) -> bool:
+    """ "the bowl *that has* an apple in it": what an object to be moved carries along, which the
+    word reader reads as a container and its load (after a place, "the cup that holds the fork"
+    only says which cup, and is a description)."""
+    words = [t[0] for t in toks[i : i + 2]]
+    return len(words) == 2 and words[0] in ("that", "which") and words[1] in _HOLDS
+
+
 def _is_location_clause(toks: list[tuple[str, int, int]], i: int) -> bool:
     words = [t[0] for t in toks[i : i + 3]]
     return any(w in _WHERE for w in words[:2])
@@ -224,6 +234,9 @@ def find_phrases(instruction: str, named: frozenset[str] = frozenset()) -> list[
         if clause or vague:
             end = _clause_end(toks, i + 1)
         role = "place" if start > 0 and toks[start - 1][0] in _DEST_PREPS else "object"
+        if not vague and role == "object" and _says_what_it_holds(toks, i + 1):
+            i += 1  # "move the cup that has a spoon in it": the word reader carries the spoon
+            continue
         a, b = toks[start][1], toks[end - 1][2]
         out.append(
             Span(

@@ -105,11 +105,12 @@ class PlacingReading(StateReading, TaskReading):
             if w != "all" or toks[j + 1 : j + 2] == ["the"]:
                 return f"'{w}' → two of them"
         for j in range(1, len(toks) - 1):
-            # "put a mug in the sink and then the other one": the second of a pair
-            if toks[j : j + 2] in (["other", "one"], ["other", "ones"]) and any(
-                m.end <= j and m.prep is None for m in objs
-            ):
-                return "'the other one' → the second of two"
+            # "put a mug in the sink and then the other one / a second one": the second of a pair
+            # ("next to the other one", "the second one of the shelves" name a place)
+            pair = toks[j : j + 2] in (["other", "one"], ["other", "ones"], ["second", "one"])
+            in_place = (j >= 2 and toks[j - 2] in lx.PREPOSITIONS) or toks[j + 2 : j + 3] == ["of"]
+            if pair and not in_place and any(m.end <= j and m.prep is None for m in objs):
+                return f"'the {toks[j]} one' → the second of two"
         for j in range(len(toks) - 2):
             if toks[j : j + 3] == ["one", "at", "a"]:
                 return "'one at a time' → two of them"
