@@ -344,6 +344,11 @@ PLACES = [
     ("Stow the bowl in the lower inside of the island.", "Cabinet", ""),
     ("Set the mug down on the counter.", "CounterTop", ""),
     ("Drop the peel in the bin under the counter.", "GarbageCan", ""),
+    ("Fetch the sponge from under the sink and set it on the counter.", "CounterTop", "Cabinet"),
+    ("Take the shoe box from under the bed and put it on the desk.", "Desk", ""),
+    # the seat or arm of a piece of furniture is that furniture
+    ("Leave the phone on the seat of the armchair.", "ArmChair", ""),
+    ("Put the remote on the arm of the couch.", "Sofa", ""),
 ]
 
 

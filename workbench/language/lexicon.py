@@ -113,6 +113,10 @@ PREPOSITIONS: dict[str, str] = {
     "off": "from",
     "off of": "from",
     "out of": "from",
+    "from under": "from",
+    "from underneath": "from",
+    "from beneath": "from",
+    "from below": "from",
     "outside of": "from",
     "under": "under",
     "underneath": "under",
@@ -159,6 +163,7 @@ accompaniment (with), part-of (of)."""
 
 LOCATIVE_NOUNS: frozenset[str] = (
     words("""back top bottom side edge end corner front middle center centre part inside surface lid
-    shelf-top left right rear base half area spot section tier level door compartment interior""")
+    shelf-top left right rear base half area spot section tier level door compartment interior seat
+    arm armrest""")
 )
 """Nouns that name a part of a place ("the back of the toilet") and are transparent."""

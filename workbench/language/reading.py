@@ -274,6 +274,10 @@ class Reading:
         self.cues.append(f"the {m.phrase} is a shelf of the {whole.phrase} → in the {whole.type}")
         return whole
 
+    def _over_cupboards(self) -> tuple[str, ...]:
+        """The places built over cupboards: what is under them is in a cabinet."""
+        return (self.g.best("SinkBasin"), self.g.best("CounterTop"))
+
     def as_place(self, m: Mention) -> Mention:
         """The receptacle a place phrase puts things in: the container a shelf is part of, the
         cupboards of a counter when things go inside or under it ("in the bottom of the
@@ -406,6 +410,9 @@ class Reading:
             whole = self.whole(m)
             if whole.start > m.start:  # "from the top shelf of the fridge": out of the fridge
                 m = replace(m, type=whole.type, phrase=whole.phrase)
+            if m.prep_word.startswith("from ") and m.type in self._over_cupboards():
+                # "from under the sink": out of the cabinet below it
+                m = replace(m, type=self.g.best("Cabinet", "Drawer"))
             if m.start < target.end or m.type not in af.OPENABLE or not self.is_place(m):
                 continue
             between = self.mentions[self.mentions.index(target) + 1 : k]
@@ -431,7 +438,7 @@ class Reading:
         things go in the bin, "put it back" returns it, "put away" stows it, else the counter."""
         for m in self.mentions:
             if m.prep == "under" and self.is_place(m):
-                if m.type in (self.g.best("SinkBasin"), self.g.best("CounterTop")):
+                if m.type in self._over_cupboards():
                     return self.g.best(
                         "Cabinet", "CounterTop"
                     ), f"'under the {m.phrase}' → the cabinet below it"
