@@ -488,6 +488,29 @@ def test_what_a_moved_container_holds(
     ), a.cues
 
 
+# (instruction, target, destination): names a dictionary gives for the domain's types
+DICTIONARY_NAMES = [
+    ("Set the wok on the stove.", "Pan", "StoveBurner"),
+    ("Put the dutch oven on the burner.", "Pot", "StoveBurner"),
+    ("Warm the potato in the oven and leave it on the counter.", "Potato", "CounterTop"),
+    ("Put the journal on the desk.", "Book", "Desk"),
+    ("Hang the washrag in the tub.", "Cloth", "BathtubBasin"),
+    ("Stand the water bottle on the shelf.", "Glassbottle", "Shelf"),
+    ("Leave the body wash on the vanity.", "SoapBottle", "CounterTop"),
+    ("Put the loo roll on the back of the toilet.", "ToiletPaper", "Toilet"),
+    ("Drop the iphone on the futon.", "CellPhone", "Sofa"),
+    ("Put the cleaver in the drawer.", "Knife", "Drawer"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "target", "place"), DICTIONARY_NAMES, ids=[d[0][:40] for d in DICTIONARY_NAMES]
+)
+def test_dictionary_names_of_things(text: str, target: str, place: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.object_target, a.parent_target) == (target, place), a.cues
+
+
 def test_furniture_words_fall_back_to_the_piece_that_serves() -> None:
     bedroom = ["Watch", "CellPhone", "Dresser", "Bed", "Desk", "Drawer"]
     with_side = [*bedroom, "SideTable"]

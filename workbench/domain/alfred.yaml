@@ -221,49 +221,49 @@ names:
   - Apple: apple, fruit
   - BaseballBat: baseball bat, bat, baseball
   - BasketBall: basketball, basket ball, ball
-  - Book: book, textbook, novel, notebook
+  - Book: book, textbook, novel, notebook, journal, diary, paperback, hardcover
   - Bowl: bowl, dish bowl, glass bowl
   - Bowl Box Pot Cup: container
   - Box: box, cardboard box, carton, package
-  - Bread: bread, loaf, loaf of bread, bun, roll of bread
+  - Bread: bread, loaf, loaf of bread, bun, roll of bread, baguette
   - ButterKnife: butter knife, butterknife, table knife, dinner knife
   - CD: cd, disc, disk, dvd, compact disc, cds
   - Candle: candle, candlestick
-  - CellPhone: cell phone, cellphone, phone, mobile phone, smartphone, mobile
-  - Cloth: cloth, rag, washcloth, wash cloth, dish cloth, dishcloth
+  - CellPhone: cell phone, cellphone, phone, mobile phone, smartphone, mobile, smart phone, iphone
+  - Cloth: cloth, rag, washcloth, wash cloth, dish cloth, dishcloth, washrag, facecloth, face cloth
   - CreditCard: credit card, card, bank card, debit card, creditcard
   - Cup Mug: cup
-  - Cup: glass, wine glass, martini glass, drinking glass, glass cup, wine cup, tumbler
-  - DishSponge: sponge, dish sponge, dishsponge, scrubber
+  - Cup: glass, wine glass, martini glass, drinking glass, glass cup, wine cup, tumbler, goblet
+  - DishSponge: sponge, dish sponge, dishsponge, scrubber, scouring pad, scourer
   - Egg: egg
   - Fork: fork
-  - Glassbottle: glass bottle, glassbottle
+  - Glassbottle: glass bottle, glassbottle, water bottle
   - HandTowel Towel Cloth: towel, hand towel, handtowel
   - Kettle: kettle, tea kettle, teakettle, teapot, tea pot
   - KeyChain: key chain, keychain, key, keys, set of keys, key ring, keyring
-  - Knife ButterKnife: knife, kitchen knife, bread knife, large knife, sharp knife
+  - Knife ButterKnife: knife, kitchen knife, bread knife, large knife, sharp knife, cleaver
   - Ladle: ladle, laddle, soup ladle, scoop, ice cream scoop, serving spoon
   - Laptop: laptop, lap top, computer, notebook computer, laptop computer
-  - Lettuce: lettuce, cabbage, head of lettuce, lettuce head, salad, green vegetable, leafy vegetable, leafy green
+  - Lettuce: lettuce, cabbage, head of lettuce, lettuce head, salad, green vegetable, leafy vegetable, leafy green, romaine
   - Mug: mug, coffee mug, coffee cup, tea cup, teacup
   - Newspaper: newspaper, paper, news paper, newsletter, magazine
-  - Pan: pan, frying pan, skillet, sauce pan, saucepan, fry pan
+  - Pan: pan, frying pan, skillet, sauce pan, saucepan, fry pan, wok, griddle
   - PaperTowel PaperTowelRoll: paper towel, paper towels, roll of paper towels
-  - Pen: pen, ballpoint, marker
+  - Pen: pen, ballpoint, marker, highlighter
   - Pencil: pencil
   - PepperShaker: pepper shaker, pepper, peppershaker, pepper grinder
   - Pillow: pillow, cushion, throw pillow
   - Plate: plate, dish, saucer, tray, platter
   - Plunger: plunger
-  - Pot: pot, cooking pot, stock pot, stockpot
+  - Pot: pot, cooking pot, stock pot, stockpot, saucepot, dutch oven, casserole
   - Potato: potato, spud
   - RemoteControl: remote control, remote, controller, tv remote, remotecontrol, clicker
   - SaltShaker: salt shaker, salt, saltshaker
   - SaltShaker PepperShaker: shaker
   - ScrubBrush: scrub brush, brush, toilet brush
   - SoapBar: soap, bar of soap, soap bar, soapbar, bar
-  - SoapBottle: soap bottle, soap dispenser, dispenser, lotion, bottle of lotion, pump bottle, hand soap, bottle of soap, liquid soap, shampoo, soapbottle, dish soap, soap container
-  - Spatula: spatula, turner
+  - SoapBottle: soap bottle, soap dispenser, dispenser, lotion, bottle of lotion, pump bottle, hand soap, bottle of soap, liquid soap, shampoo, soapbottle, dish soap, soap container, body wash, hand wash, soap pump
+  - Spatula: spatula, turner, flipper
   - Spoon: spoon, teaspoon, tablespoon
   - SprayBottle: spray bottle, spray, cleaner, spraybottle, bottle of cleaner, bottle of cleaning spray, cleaning spray, spray can, cleaning supply
   - SprayBottle SoapBottle WineBottle Glassbottle: bottle
@@ -271,7 +271,7 @@ names:
   - TeddyBear: teddy bear, teddy, stuffed animal, bear
   - TennisRacket: tennis racket, tennis racquet, racket, racquet
   - TissueBox: tissue box, tissues, box of tissues, box of tissue, tissue, kleenex
-  - ToiletPaper ToiletPaperRoll: toilet paper, roll of toilet paper, toilet paper roll, tp, toilet roll, toiletpaper
+  - ToiletPaper ToiletPaperRoll: toilet paper, roll of toilet paper, toilet paper roll, tp, toilet roll, toiletpaper, loo roll, toilet tissue
   - Tomato: tomato
   - Vase: vase, jar, urn
   - Watch: watch, wristwatch, wrist watch
@@ -288,7 +288,7 @@ names:
   - Cart: cart, rack, metal rack, trolley, metal shelf, metal cart
   - CoffeeMachine: coffee maker, coffee machine, coffeemaker, coffeemachine, espresso machine, coffee pot maker
   - CoffeeTable DiningTable SideTable: coffee table, center table, living room table, centre table
-  - CounterTop: counter, countertop, counter top, kitchen counter, island, kitchen island, worktop, bar counter, counters
+  - CounterTop: counter, countertop, counter top, kitchen counter, island, kitchen island, worktop, bar counter, counters, vanity, bathroom vanity
   - Desk: desk, writing desk, computer desk, study table, writing table
   - DiningTable SideTable CoffeeTable Desk: dining table, round table, dinner table, dining room table, diningtable
   # in a kitchen with no table of any kind, the counter is the table-high surface things are set on
@@ -307,7 +307,7 @@ names:
   # a nightstand is a small bedside table or cabinet of drawers: a chest of drawers by the bed serves
   - SideTable Dresser DiningTable: night stand, nightstand, bedside table, night table, bedside
   - SinkBasin Sink: sink, sink basin, basin, kitchen sink, bathroom sink, sinkbasin, sinks
-  - Sofa: sofa, couch, couch cushion, sofa cushion, sofa seat, couch seat, loveseat, love seat, settee, divan
+  - Sofa: sofa, couch, couch cushion, sofa cushion, sofa seat, couch seat, loveseat, love seat, settee, divan, futon
   - StoveBurner: stove, burner, stove burner, stovetop, stove top, range, hob, cooktop, stoveburner, cooker, gas, gas stove, gas cooker
   - Toaster: toaster
   - Toilet: toilet, toilet tank, water tank, tank, flusher, commode, toilet lid, toilet seat
@@ -318,7 +318,7 @@ names:
   - FloorLamp DeskLamp: floor lamp, tall lamp, standing lamp, floorlamp, standard lamp
   - Faucet: faucet, tap, water, spigot
   - LightSwitch: light switch, lightswitch
-  - Television: television, tv, tv set
+  - Television: television, tv, tv set, telly
   - HousePlant: plant, house plant, houseplant, potted plant
   - Window: window
   - Mirror: mirror
