@@ -511,6 +511,25 @@ def test_dictionary_names_of_things(text: str, target: str, place: str) -> None:
     assert (a.object_target, a.parent_target) == (target, place), a.cues
 
 
+# (instruction, task type, target, container): "a bottle with a pump" is a pump bottle; a
+# "with" phrase that makes no compound name with its noun says what goes with what
+WITH_A_PART = [
+    ("Put the bottle with a black pump on the toilet.", "Pick", "SoapBottle", ""),
+    ("Set two bottles with pumps on the shelf.", "Pick Two", "SoapBottle", ""),
+    ("Stand the bottle with wine in it on the table.", "Pick", "WineBottle", ""),
+    ("Carry the box with the pencils in it to the desk.", "Stack", "Pencil", "Box"),
+    ("Set the bowl with the apple on the counter.", "Stack", "Apple", "Bowl"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "container"), WITH_A_PART, ids=[w[0][:40] for w in WITH_A_PART]
+)
+def test_a_part_named_with_with(text: str, task: str, target: str, container: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target) == (task, target, container), a.cues
+
+
 def test_furniture_words_fall_back_to_the_piece_that_serves() -> None:
     bedroom = ["Watch", "CellPhone", "Dresser", "Bed", "Desk", "Drawer"]
     with_side = [*bedroom, "SideTable"]

@@ -350,6 +350,7 @@ def find_mentions(
         sliced = False
         ctx = _context(tokens, start, mentions)
         cands = _by_modifiers(cands, ctx.modifiers or [], phrase)
+        cands = _by_part(cands, tokens, end, grounder)
         t = grounder.ground(cands)
         if t.endswith("Sliced") and len(t) > 6:
             t, sliced = t[: -len("Sliced")], True
@@ -408,6 +409,28 @@ def _by_modifiers(cands: tuple[str, ...], modifiers: list[str], phrase: str) -> 
             first = order if spoon else tuple(t for t in order if t in cands)
             return first + tuple(t for t in cands if t not in order)
     return cands
+
+
+def _by_part(
+    cands: tuple[str, ...], tokens: list[str], end: int, grounder: Grounder
+) -> tuple[str, ...]:
+    """ "a bottle *with a pump*" is a pump bottle: a name that could mean several types, followed
+    by "with" and a word that makes a compound name with it, means the compound's type (when that
+    is one of its readings; "a box with tissues" stays a box that holds something)."""
+    if len(cands) < 2 or end >= len(tokens) or tokens[end] != "with":
+        return cands
+    j = end + 1
+    while (
+        j < len(tokens) and j <= end + 3 and (tokens[j] in lx.DETERMINERS or tokens[j] in COLOURS)
+    ):
+        j += 1
+    if j >= len(tokens):
+        return cands
+    head = singular(tokens[end - 1])
+    compound = grounder.lexicon.get(f"{singular(tokens[j])} {head}", ())
+    if not compound or compound[0] not in cands:
+        return cands
+    return (compound[0], *(c for c in cands if c != compound[0]))
 
 
 def _variants(words: list[str]) -> list[str]:
