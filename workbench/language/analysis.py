@@ -104,7 +104,7 @@ class TaskReading(Reading):
         return TaskAnalysis(
             instruction=self.instruction,
             mentions=tuple(self.mentions),
-            cues=tuple(self.cues),
+            cues=tuple(dict.fromkeys(self.cues)),
             **fields,
         )  # type: ignore[arg-type]
 

@@ -269,10 +269,7 @@ class Reading:
             gap, whole = self.tokens[before.end : m.start - len(m.modifiers)], before
         else:
             return m
-        if not all(w in _LINKS or w in lx.PREPOSITIONS for w in gap):
-            return m
-        self.cues.append(f"the {m.phrase} is a shelf of the {whole.phrase} → in the {whole.type}")
-        return whole
+        return whole if all(w in _LINKS or w in lx.PREPOSITIONS for w in gap) else m
 
     def _over_cupboards(self) -> tuple[str, ...]:
         """The places built over cupboards: what is under them is in a cabinet."""
@@ -283,8 +280,9 @@ class Reading:
         cupboards of a counter when things go inside or under it ("in the bottom of the
         counter")."""
         w = self.whole(m)
-        counter = self.g.best("CounterTop")
-        if w.type != counter:
+        if w is not m:
+            self.cues.append(f"the {m.phrase} is part of the {w.phrase} → in the {w.type}")
+        if w.type != self.g.best("CounterTop"):
             return w
         j = w.start - 1
         while j >= 0 and self.tokens[j] in lx.DETERMINERS:
@@ -339,7 +337,6 @@ class Reading:
                 and ("it" in toks or "them" in toks)
                 and not any(self.is_object(m) for m in others)
             ):
-                self.cues.append(f"it is taken out of the {place.phrase} again → it only visits")
                 return True
         return False
 
