@@ -327,6 +327,7 @@ PLACES = [
     # a shelf of a closed container is inside it
     ("Put the egg on the lowest shelf of the fridge.", "Fridge", ""),
     ("Set the lettuce in the refrigerator on the middle shelf.", "Fridge", ""),
+    ("Put the egg in the fridge on the second from the bottom shelf.", "Fridge", ""),
     ("Put the bowl on a shelf inside the cupboard.", "Cabinet", ""),
     (
         "Get the tomato from the top shelf of the fridge and set it on the table.",

@@ -485,7 +485,6 @@ def _context(tokens: list[str], start: int, previous: list[Mention]) -> _Ctx:
             return ctx
         hit = _prep_ending_at(tokens, j)
         if hit and _counts_from_an_end(tokens, j, start):
-            mods.append(tokens[j - 1])
             j -= 2  # "the second from the bottom shelf": a position, not where it comes from
             continue
         if hit:

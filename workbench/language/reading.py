@@ -269,7 +269,8 @@ class Reading:
             gap, whole = self.tokens[before.end : m.start - len(m.modifiers)], before
         else:
             return m
-        return whole if all(w in _LINKS or w in lx.PREPOSITIONS for w in gap) else m
+        joined = all(w in _LINKS or w in lx.PREPOSITIONS or w in ADJECTIVES for w in gap)
+        return whole if joined else m
 
     def _over_cupboards(self) -> tuple[str, ...]:
         """The places built over cupboards: what is under them is in a cabinet."""
