@@ -13,8 +13,11 @@ from workbench.language import lexicon as lx
 from workbench.language.mentions import ADJECTIVES, NUMBER_WORDS, Mention
 from workbench.language.reading import DEST_ROLES, DIRECTIONAL, Reading
 
-_WITH_WORDS = ("with", "containing", "holding", "carrying")
+_WITH_WORDS = ("with", "containing", "holding", "carrying", "has", "holds", "contains", "carries")
 _CUT_VERBS = lx.words("slice cut chop dice")
+_CONTAINER_VERBS = lx.words("box plate")
+"""Containers whose names are also verbs for putting a thing in or on them."""
+_LEADS = lx.words(", and then please now first next")
 
 
 class ContainerReading(Reading):
@@ -27,6 +30,9 @@ class ContainerReading(Reading):
         for i, m in enumerate(ms):
             if m.type not in af.MOVABLE_RECEPTACLES or m.prep in ("from", "near", "under", "of"):
                 continue
+            boxed = self._container_verb(i)
+            if boxed is not None:
+                return boxed
             carried = self._carried(i)
             if carried:
                 objs = [o for o in carried if o.type not in af.KNIVES] if slicing else carried
@@ -38,7 +44,7 @@ class ContainerReading(Reading):
                         f"'{m.phrase} with {o.phrase}' → the {m.phrase} carries the {o.phrase}"
                     )
                     return o, m, "strong"
-            if m.prep in ("in", "on") and i > 0 and self.clause(m).kind != "take":
+            if m.prep in ("in", "on") and i > 0 and self.clause(m).kind not in ("take", "where"):
                 hit = self._put_in_then_moved(i, slicing)
                 if hit:
                     return hit
@@ -47,6 +53,36 @@ class ContainerReading(Reading):
                 if hit:
                     return hit
         return None
+
+    def _container_verb(self, i: int) -> tuple[Mention, Mention, str] | None:
+        """ "box the remote", "plate the slice of bread": a container's name used as the verb
+        of its clause puts the object that follows in it."""
+        ms = self.mentions
+        m = ms[i]
+        c = self.clause(m)
+        lead = self.tokens[c.start : m.start]
+        if (
+            m.phrase not in _CONTAINER_VERBS
+            or m.prep is not None
+            or any(w not in _LEADS for w in lead)
+            or i + 1 >= len(ms)
+        ):
+            return None
+        o = ms[i + 1]
+        gap = self.tokens[m.end : o.start - len(o.modifiers)]
+        if (
+            self.clause(o).index != c.index
+            or o.prep is not None
+            or not self.is_object(o)
+            or any(
+                w not in lx.DETERMINERS and w not in lx.SLICE_WORDS and w not in ("up", "of")
+                for w in gap
+            )
+            or not self._fits(o, m)
+        ):
+            return None
+        self.cues.append(f"'{m.phrase} the {o.phrase}' → put the {o.phrase} in a {m.phrase}")
+        return o, m, "strong"
 
     def _put_in_it(self, i: int) -> tuple[Mention, Mention, str] | None:
         """ "take a plate to the table and put the keys on it": a later clause puts an object in
@@ -207,6 +243,14 @@ class ContainerReading(Reading):
         out: list[Mention] = []
         for o in ms[i + 1 :]:
             gap = self.tokens[m.end : o.start]
+            after = self.tokens[o.end : o.end + 3]
+            if (
+                gap[:1] == [","]
+                and gap[1:2]
+                and gap[1] in _WITH_WORDS
+                and ("it" in after or "them" in after or after[:1] == ["inside"])
+            ):
+                gap = gap[1:]  # "the bowl, with an apple in it, ...": what it holds
             if "," in gap or len(gap) > 8:
                 break
             if self.is_place(o) and o.prep in ("on", "in", "at", "near"):
@@ -218,7 +262,7 @@ class ContainerReading(Reading):
                     w in lx.DETERMINERS
                     or w in ADJECTIVES
                     or w in lx.PREPOSITIONS
-                    or w in ("down", "that", "is", "has", "filled")
+                    or w in ("down", "that", "which", "is", "has", "filled")
                     or m.end + j in inner
                     for j, w in enumerate(gap[: max(k, 0)])
                 )

@@ -33,7 +33,8 @@ def split_camel(name: str) -> str:
 # ---------------------------------------------------------------------------------------------
 HEAT_WORDS: frozenset[str] = (
     words("""heat heated heats heating hot warm warmed warming warms cook cooked cooking cooks
-    microwaved microwaving nuke nuked bake baked roast roasted toasted toasty steaming""")
+    microwaved microwaving nuke nuked bake baked roast roasted toasted toasty steaming reheat
+    reheated reheating boil boiled defrost defrosted defrosting thaw thawed""")
 )
 COOL_WORDS: frozenset[str] = (
     words("""chill chilled chilling chills cold cool cooled cooling cools refrigerate refrigerated
@@ -112,6 +113,10 @@ PREPOSITIONS: dict[str, str] = {
     "off": "from",
     "off of": "from",
     "out of": "from",
+    "from under": "from",
+    "from underneath": "from",
+    "from beneath": "from",
+    "from below": "from",
     "outside of": "from",
     "under": "under",
     "underneath": "under",
@@ -140,6 +145,14 @@ PREPOSITIONS: dict[str, str] = {
     "holding": "with",
     "carrying": "with",
     "filled with": "with",
+    "that has": "with",
+    "which has": "with",
+    "that holds": "with",
+    "which holds": "with",
+    "that contains": "with",
+    "which contains": "with",
+    "that carries": "with",
+    "which carries": "with",
     "of": "of",
     "for": "for",
     "using": "using",
@@ -150,6 +163,7 @@ accompaniment (with), part-of (of)."""
 
 LOCATIVE_NOUNS: frozenset[str] = (
     words("""back top bottom side edge end corner front middle center centre part inside surface lid
-    shelf-top left right rear base half area spot section tier level""")
+    shelf-top left right rear base half area spot section tier level door compartment interior seat
+    arm armrest""")
 )
 """Nouns that name a part of a place ("the back of the toilet") and are transparent."""

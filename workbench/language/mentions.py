@@ -50,6 +50,9 @@ VERBS = (
     )
 )
 _ROLE_STOP = af.words("and or then while after before but so is are it them")
+_ORDINALS = af.words("first second third fourth fifth sixth last next")
+_POSITIONS = af.words("top bottom left right end front back middle center centre floor ceiling")
+"""Words that count a place from one end ("the second *from the bottom* shelf")."""
 
 
 _IRREGULAR = {"cds": "cd", "dvds": "dvd", "knifes": "knife", "tvs": "tv", "mice": "mouse"}
@@ -347,6 +350,7 @@ def find_mentions(
         sliced = False
         ctx = _context(tokens, start, mentions)
         cands = _by_modifiers(cands, ctx.modifiers or [], phrase)
+        cands = _by_part(cands, tokens, end, grounder)
         t = grounder.ground(cands)
         if t.endswith("Sliced") and len(t) > 6:
             t, sliced = t[: -len("Sliced")], True
@@ -407,6 +411,28 @@ def _by_modifiers(cands: tuple[str, ...], modifiers: list[str], phrase: str) -> 
     return cands
 
 
+def _by_part(
+    cands: tuple[str, ...], tokens: list[str], end: int, grounder: Grounder
+) -> tuple[str, ...]:
+    """ "a bottle *with a pump*" is a pump bottle: a name that could mean several types, followed
+    by "with" and a word that makes a compound name with it, means the compound's type (when that
+    is one of its readings; "a box with tissues" stays a box that holds something)."""
+    if len(cands) < 2 or end >= len(tokens) or tokens[end] != "with":
+        return cands
+    j = end + 1
+    while (
+        j < len(tokens) and j <= end + 3 and (tokens[j] in lx.DETERMINERS or tokens[j] in COLOURS)
+    ):
+        j += 1
+    if j >= len(tokens):
+        return cands
+    head = singular(tokens[end - 1])
+    compound = grounder.lexicon.get(f"{singular(tokens[j])} {head}", ())
+    if not compound or compound[0] not in cands:
+        return cands
+    return (compound[0], *(c for c in cands if c != compound[0]))
+
+
 def _variants(words: list[str]) -> list[str]:
     out = [" ".join(words)]
     sing = [singular(w) for w in words]
@@ -427,6 +453,19 @@ class _Ctx:
     modifiers: list[str] | None = None
 
 
+def _counts_from_an_end(tokens: list[str], j: int, start: int) -> bool:
+    """ "second *from* the bottom", "third *from* the left": ``from`` after an ordinal and before
+    an end of the place counts the place's position; it does not say where a thing comes from."""
+    between = [w for w in tokens[j + 1 : start] if w not in lx.DETERMINERS]
+    return (
+        tokens[j] == "from"
+        and j > 0
+        and tokens[j - 1] in _ORDINALS
+        and bool(between)
+        and all(w in _POSITIONS for w in between)
+    )
+
+
 def _context(tokens: list[str], start: int, previous: list[Mention]) -> _Ctx:
     """Scan left from a mention for its governing relation, count, slice words and modifiers."""
     ends = {m.end: idx for idx, m in enumerate(previous)}
@@ -445,6 +484,9 @@ def _context(tokens: list[str], start: int, previous: list[Mention]) -> _Ctx:
         ):
             return ctx
         hit = _prep_ending_at(tokens, j)
+        if hit and _counts_from_an_end(tokens, j, start):
+            j -= 2  # "the second from the bottom shelf": a position, not where it comes from
+            continue
         if hit:
             phrase, _k = hit
             if phrase != "of":
