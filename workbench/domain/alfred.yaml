@@ -282,17 +282,13 @@ names:
   - ArmChair Chair Sofa: chair, armchair, arm chair, recliner, sofa chair
   - BathtubBasin Bathtub: bathtub, bath tub, tub, bath, bathtub basin
   - Bed: bed, mattress
-  - Cabinet: cupboard, pantry, kitchen cabinet
-  # a dresser is a cabinet of drawers: "the cabinet" of a room that has no other cabinet
-  - Cabinet Dresser: cabinet, cabinets
+  - Cabinet: cabinet, cupboard, cabinets, pantry, kitchen cabinet
   - Cart: cart, rack, metal rack, trolley, metal shelf, metal cart
   - CoffeeMachine: coffee maker, coffee machine, coffeemaker, coffeemachine, espresso machine, coffee pot maker
   - CoffeeTable DiningTable SideTable: coffee table, center table, living room table, centre table
   - CounterTop: counter, countertop, counter top, kitchen counter, island, kitchen island, worktop, bar counter, counters, vanity, bathroom vanity
   - Desk: desk, writing desk, computer desk, study table, writing table
-  - DiningTable SideTable CoffeeTable Desk: dining table, round table, dinner table, dining room table, diningtable
-  # in a kitchen with no table of any kind, the counter is the table-high surface things are set on
-  - DiningTable SideTable CoffeeTable Desk CounterTop: table, kitchen table
+  - DiningTable SideTable CoffeeTable Desk: table, dining table, kitchen table, round table, dinner table, dining room table, diningtable
   - Drawer: drawer, drawers
   - Dresser Desk: dresser, bureau, chest of drawers, tv stand, television stand, tv table, tvstand, chest
   - Fridge: fridge, refrigerator, freezer, icebox
@@ -303,9 +299,7 @@ names:
   - Ottoman Sofa: ottoman, footstool, foot stool, stool, sofa stool, foot rest, footrest, pouf, bench
   - Safe: safe, lockbox, strongbox
   - Shelf: shelf, shelves, shelving, bookshelf, book shelf, shelf rack, entertainment center, bookcase, ledge
-  - SideTable DiningTable: side table, end table, corner table, small table, endtable, sidetable, stand
-  # a nightstand is a small bedside table or cabinet of drawers: a chest of drawers by the bed serves
-  - SideTable Dresser DiningTable: night stand, nightstand, bedside table, night table, bedside
+  - SideTable DiningTable: side table, end table, night stand, nightstand, bedside table, night table, bedside, corner table, small table, endtable, sidetable, stand
   - SinkBasin Sink: sink, sink basin, basin, kitchen sink, bathroom sink, sinkbasin, sinks
   - Sofa: sofa, couch, couch cushion, sofa cushion, sofa seat, couch seat, loveseat, love seat, settee, divan, futon
   - StoveBurner: stove, burner, stove burner, stovetop, stove top, range, hob, cooktop, stoveburner, cooker, gas, gas stove, gas cooker

@@ -15,9 +15,6 @@ from workbench.language.reading import DEST_ROLES, DIRECTIONAL, Reading
 
 _WITH_WORDS = ("with", "containing", "holding", "carrying", "has", "holds", "contains", "carries")
 _CUT_VERBS = lx.words("slice cut chop dice")
-_CONTAINER_VERBS = lx.words("box plate")
-"""Containers whose names are also verbs for putting a thing in or on them."""
-_LEADS = lx.words(", and then please now first next")
 
 
 class ContainerReading(Reading):
@@ -30,9 +27,6 @@ class ContainerReading(Reading):
         for i, m in enumerate(ms):
             if m.type not in af.MOVABLE_RECEPTACLES or m.prep in ("from", "near", "under", "of"):
                 continue
-            boxed = self._container_verb(i)
-            if boxed is not None:
-                return boxed
             carried = self._carried(i)
             if carried:
                 objs = [o for o in carried if o.type not in af.KNIVES] if slicing else carried
@@ -53,36 +47,6 @@ class ContainerReading(Reading):
                 if hit:
                     return hit
         return None
-
-    def _container_verb(self, i: int) -> tuple[Mention, Mention, str] | None:
-        """ "box the remote", "plate the slice of bread": a container's name used as the verb
-        of its clause puts the object that follows in it."""
-        ms = self.mentions
-        m = ms[i]
-        c = self.clause(m)
-        lead = self.tokens[c.start : m.start]
-        if (
-            m.phrase not in _CONTAINER_VERBS
-            or m.prep is not None
-            or any(w not in _LEADS for w in lead)
-            or i + 1 >= len(ms)
-        ):
-            return None
-        o = ms[i + 1]
-        gap = self.tokens[m.end : o.start - len(o.modifiers)]
-        if (
-            self.clause(o).index != c.index
-            or o.prep is not None
-            or not self.is_object(o)
-            or any(
-                w not in lx.DETERMINERS and w not in lx.SLICE_WORDS and w not in ("up", "of")
-                for w in gap
-            )
-            or not self._fits(o, m)
-        ):
-            return None
-        self.cues.append(f"'{m.phrase} the {o.phrase}' → put the {o.phrase} in a {m.phrase}")
-        return o, m, "strong"
 
     def _put_in_it(self, i: int) -> tuple[Mention, Mention, str] | None:
         """ "take a plate to the table and put the keys on it": a later clause puts an object in

@@ -50,9 +50,6 @@ VERBS = (
     )
 )
 _ROLE_STOP = af.words("and or then while after before but so is are it them")
-_ORDINALS = af.words("first second third fourth fifth sixth last next")
-_POSITIONS = af.words("top bottom left right end front back middle center centre floor ceiling")
-"""Words that count a place from one end ("the second *from the bottom* shelf")."""
 
 
 _IRREGULAR = {"cds": "cd", "dvds": "dvd", "knifes": "knife", "tvs": "tv", "mice": "mouse"}
@@ -453,19 +450,6 @@ class _Ctx:
     modifiers: list[str] | None = None
 
 
-def _counts_from_an_end(tokens: list[str], j: int, start: int) -> bool:
-    """ "second *from* the bottom", "third *from* the left": ``from`` after an ordinal and before
-    an end of the place counts the place's position; it does not say where a thing comes from."""
-    between = [w for w in tokens[j + 1 : start] if w not in lx.DETERMINERS]
-    return (
-        tokens[j] == "from"
-        and j > 0
-        and tokens[j - 1] in _ORDINALS
-        and bool(between)
-        and all(w in _POSITIONS for w in between)
-    )
-
-
 def _context(tokens: list[str], start: int, previous: list[Mention]) -> _Ctx:
     """Scan left from a mention for its governing relation, count, slice words and modifiers."""
     ends = {m.end: idx for idx, m in enumerate(previous)}
@@ -484,9 +468,6 @@ def _context(tokens: list[str], start: int, previous: list[Mention]) -> _Ctx:
         ):
             return ctx
         hit = _prep_ending_at(tokens, j)
-        if hit and _counts_from_an_end(tokens, j, start):
-            j -= 2  # "the second from the bottom shelf": a position, not where it comes from
-            continue
         if hit:
             phrase, _k = hit
             if phrase != "of":

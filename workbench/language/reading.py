@@ -314,7 +314,7 @@ class Reading:
         ]
         out: list[tuple[str, Mention]] = []
         for k, m in enumerate(dests):
-            if not self.taken_out_after(m) and not any(
+            if not any(
                 self.clause(d).index > self.clause(m).index
                 and d.type != m.type
                 and self.whole(d) is not m
@@ -323,23 +323,6 @@ class Reading:
                 continue
             out += [(typ, m) for typ, appl in APPLIANCE_OF.items() if m.type == self.g.best(appl)]
         return out
-
-    def taken_out_after(self, place: Mention) -> bool:
-        """A later clause takes the object out of ``place`` again ("put the pan in the fridge
-        and take it out", "..., then remove it"): it only visited."""
-        for c in self.clauses[self.clause(place).index + 1 :]:
-            toks = self.tokens[c.start : c.end]
-            others = [
-                m for m in self.mentions if c.start <= m.start < c.end and m.type != place.type
-            ]
-            if (
-                c.kind == "take"
-                and ("out" in toks or c.verb in ("remove", "retrieve"))
-                and ("it" in toks or "them" in toks)
-                and not any(self.is_object(m) for m in others)
-            ):
-                return True
-        return False
 
     def destination(
         self, ttype: str, target: Mention | None, exclude: tuple[Mention, ...] = ()
@@ -371,7 +354,6 @@ class Reading:
             and appliance
             and self.clause(appliance[-1]).kind == "put"
             and appliance[-1] is self.mentions[-1]
-            and not self.taken_out_after(appliance[-1])
         ):
             return appliance[-1]  # "put the knife into the sink after rinsing it"
         if not cands:

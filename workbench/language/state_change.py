@@ -41,13 +41,7 @@ class StateReading(ContainerReading):
             elif m.type == "Faucet" and _RUN & set(self.tokens[c.start : c.end]):
                 found.append((m.start, "Clean", f"'{m.phrase}' runs over it → rinse it"))
         found += [
-            (
-                m.start,
-                typ,
-                f"it goes into the {m.phrase} and is taken out again → {typ.lower()}"
-                if self.taken_out_after(m)
-                else f"it goes into the {m.phrase} and then on elsewhere → {typ.lower()}",
-            )
+            (m.start, typ, f"it goes into the {m.phrase} and then on elsewhere → {typ.lower()}")
             for typ, m in self.intermediates()
         ]
         if not found:
