@@ -218,6 +218,16 @@ COUNTS = [
     ("Put all the pencils in the drawer", "Pick Two", "Pencil"),
     ("Put the apples in the bowl one at a time", "Pick Two", "Apple"),
     ("Place one vase on the table", "Pick", "Vase"),
+    # "the other" names the second of a pair once one has been named
+    ("Put a pen in the drawer and the other pen on the desk", "Pick Two", "Pen"),
+    ("Carry one candle to the shelf, then the other one", "Pick Two", "Candle"),
+    ("Set the bowl on the table and then the second bowl", "Pick Two", "Bowl"),
+    ("Put one candle on the shelf, then a second one", "Pick Two", "Candle"),
+    ("Grab the other pen and put it in the drawer", "Pick", "Pen"),
+    ("Set the candle next to the other one", "Pick", "Candle"),
+    ("Put the candle on the second one of the shelves", "Pick", "Candle"),
+    ("Put the pen in the drawer next to the other pen", "Pick", "Pen"),
+    ("Set the bowl on the second shelf", "Pick", "Bowl"),
 ]
 
 
@@ -303,6 +313,225 @@ def test_interpret_records_its_evidence() -> None:
     assert a.parent_target == "CounterTop"
     assert any("names where it is now" in c for c in a.cues)
     assert {m.type for m in a.mentions} >= {"Mug", "SinkBasin", "CounterTop"}
+
+
+# (instruction, destination, source): where things go and come from when a place is named by
+# its position or by a part of it — sentences written for this test
+PLACES = [
+    ("Leave the book on the second shelf from the bottom.", "Shelf", ""),
+    ("Take the pen from the bottom drawer and put it on the bed.", "Bed", "Drawer"),
+    ("Move the watch from the top shelf to the dresser.", "Dresser", ""),
+    # a shelf of a closed container is inside it
+    ("Put the egg on the lowest shelf of the fridge.", "Fridge", ""),
+    ("Set the lettuce in the refrigerator on the middle shelf.", "Fridge", ""),
+    ("Put the egg in the fridge on the second from the bottom shelf.", "Fridge", ""),
+    ("Put the bowl on a shelf inside the cupboard.", "Cabinet", ""),
+    (
+        "Get the tomato from the top shelf of the fridge and set it on the table.",
+        "DiningTable",
+        "Fridge",
+    ),
+    ("Put the wine bottle in the door of the fridge.", "Fridge", ""),
+    # a shelf that only stands near a container is a shelf
+    ("Put the vase on the shelf beside the fridge.", "Shelf", ""),
+    ("Put the cd on the top shelf of the bookcase.", "Shelf", ""),
+    ("Put the pencil in the top drawer of the desk.", "Drawer", ""),
+    # things go inside or under a counter in its cupboard
+    ("Put the pot under the kitchen counter.", "Cabinet", ""),
+    ("Store the pan inside the counter.", "Cabinet", ""),
+    ("Stow the bowl in the lower inside of the island.", "Cabinet", ""),
+    ("Set the mug down on the counter.", "CounterTop", ""),
+    ("Drop the peel in the bin under the counter.", "GarbageCan", ""),
+    ("Fetch the sponge from under the sink and set it on the counter.", "CounterTop", "Cabinet"),
+    ("Take the shoe box from under the bed and put it on the desk.", "Desk", ""),
+    # the seat or arm of a piece of furniture is that furniture
+    ("Leave the phone on the seat of the armchair.", "ArmChair", ""),
+    ("Put the remote on the arm of the couch.", "Sofa", ""),
+]
+
+
+@pytest.mark.parametrize(("text", "place", "source"), PLACES, ids=[p[0][:40] for p in PLACES])
+def test_places_named_by_position_or_part(text: str, place: str, source: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.parent_target, a.source) == (place, source), a.cues
+
+
+# (instruction, task type, destination, source): a clause between commas that only says where
+# the thing is now is neither where it goes nor a place it passes through
+WHERE_CLAUSES = [
+    ("Move the potato, which is in the fridge, to the counter.", "Pick", "CounterTop", "Fridge"),
+    ("Set the cup, sitting in the sink, on the shelf.", "Pick", "Shelf", ""),
+    ("Bring the spoon, which was lying in the bowl, to the drawer.", "Pick", "Drawer", ""),
+    (
+        "Take the mug, which is in the microwave, and put it on the desk.",
+        "Pick",
+        "Desk",
+        "Microwave",
+    ),
+    # a comma before a second place the object really visits still reads a state change
+    ("Put the egg in the fridge, then on the table.", "Cool", "DiningTable", ""),
+    (
+        "Put the apple in the microwave, which warms it, then on the counter.",
+        "Heat",
+        "CounterTop",
+        "",
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "place", "source"), WHERE_CLAUSES, ids=[w[0][:40] for w in WHERE_CLAUSES]
+)
+def test_a_clause_of_place_between_commas(text: str, task: str, place: str, source: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.parent_target, a.source) == (task, place, source), a.cues
+
+
+# (instruction, task type): running water rinses; a run that is not of water does nothing
+RUNNING_WATER = [
+    ("Run the ladle under the tap and hang it back in the drawer.", "Clean"),
+    ("Run some water over the plate, then put it in the cabinet.", "Clean"),
+    ("Hold the mug under running water and set it on the counter.", "Clean"),
+    ("Run over to the fridge and put the egg in it.", "Pick"),
+    ("Put the cup next to the water.", "Pick"),
+]
+
+
+@pytest.mark.parametrize(("text", "task"), RUNNING_WATER, ids=[r[0][:40] for r in RUNNING_WATER])
+def test_running_water_rinses(text: str, task: str) -> None:
+    assert interpret(text, VOCAB).task_type == task
+
+
+# (instruction, task type, target, sliced): a state change named by a relative clause of the
+# thing ("the tomato that you sliced") or by a verb for warming food again
+DONE_STATES = [
+    ("Set the potato that you microwaved on the plate.", "Heat", "Potato", False),
+    ("Put the cup you have just washed on the shelf.", "Clean", "Cup", False),
+    ("Leave the lettuce that you diced in the fridge.", "Pick", "Lettuce", True),
+    ("Put the bread you chilled on the counter.", "Cool", "Bread", False),
+    ("Reheat the egg, then put it on the counter.", "Heat", "Egg", False),
+    ("Boil an egg and set it on the table.", "Heat", "Egg", False),
+    ("Thaw the bread and leave it on the plate.", "Heat", "Bread", False),
+    # a clause that says what was done with the thing, not to it, is no state change
+    ("Put the knife you cut the bread with in the sink.", "Pick", "Knife", False),
+    ("Put the mug that you used on the desk.", "Pick", "Mug", False),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "sliced"), DONE_STATES, ids=[d[0][:40] for d in DONE_STATES]
+)
+def test_a_state_change_done_to_the_thing(text: str, task: str, target: str, sliced: bool) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.object_sliced) == (task, target, sliced), a.cues
+
+
+# (instruction, task type, target, container, destination): a thing put into an appliance and
+# set down elsewhere afterwards only visits it; one left there ends there
+VISITS = [
+    ("Put the mug in the fridge, remove it, and set it on the desk.", "Cool", "Mug", "", "Desk"),
+    ("Leave the potato in the fridge.", "Pick", "Potato", "", "Fridge"),
+    ("Put the apple in the fridge and take the egg out.", "Pick", "Apple", "", "Fridge"),
+    ("Take the egg out of the fridge and put it in the sink.", "Pick", "Egg", "", "SinkBasin"),
+    ("Carry the box to the armchair.", "Pick", "Box", "", "ArmChair"),
+    ("Put the plate on the shelf.", "Pick", "Plate", "", "Shelf"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "container", "place"),
+    VISITS,
+    ids=[v[0][:40] for v in VISITS],
+)
+def test_visits_and_destinations(
+    text: str, task: str, target: str, container: str, place: str
+) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target, a.parent_target) == (
+        task,
+        target,
+        container,
+        place,
+    ), a.cues
+
+
+# (instruction, task type, target, container, destination): what a container to be moved holds,
+# said by a relative clause or by a "with" phrase set off by commas
+CARRIED = [
+    ("Carry the mug that has a pen in it to the desk.", "Stack", "Pen", "Mug", "Desk"),
+    ("Set the bowl which holds an egg in the fridge.", "Stack", "Egg", "Bowl", "Fridge"),
+    ("Put the pan, with a spatula in it, on the stove.", "Stack", "Spatula", "Pan", "StoveBurner"),
+    # after a place the clause only says which one it is
+    ("Drop the pencil in the mug that holds the pen.", "Pick", "Pencil", "", "Mug"),
+    ("Put the spoon on the plate, with the fork.", "Pick", "Spoon", "", "Plate"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "container", "place"), CARRIED, ids=[c[0][:40] for c in CARRIED]
+)
+def test_what_a_moved_container_holds(
+    text: str, task: str, target: str, container: str, place: str
+) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target, a.parent_target) == (
+        task,
+        target,
+        container,
+        place,
+    ), a.cues
+
+
+# (instruction, target, destination): names a dictionary gives for the domain's types
+DICTIONARY_NAMES = [
+    ("Set the wok on the stove.", "Pan", "StoveBurner"),
+    ("Put the dutch oven on the burner.", "Pot", "StoveBurner"),
+    ("Warm the potato in the oven and leave it on the counter.", "Potato", "CounterTop"),
+    ("Put the journal on the desk.", "Book", "Desk"),
+    ("Hang the washrag in the tub.", "Cloth", "BathtubBasin"),
+    ("Stand the water bottle on the shelf.", "Glassbottle", "Shelf"),
+    ("Leave the body wash on the vanity.", "SoapBottle", "CounterTop"),
+    ("Put the loo roll on the back of the toilet.", "ToiletPaper", "Toilet"),
+    ("Drop the iphone on the futon.", "CellPhone", "Sofa"),
+    ("Put the cleaver in the drawer.", "Knife", "Drawer"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "target", "place"), DICTIONARY_NAMES, ids=[d[0][:40] for d in DICTIONARY_NAMES]
+)
+def test_dictionary_names_of_things(text: str, target: str, place: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.object_target, a.parent_target) == (target, place), a.cues
+
+
+# (instruction, task type, target, container): "a bottle with a pump" is a pump bottle; a
+# "with" phrase that makes no compound name with its noun says what goes with what
+WITH_A_PART = [
+    ("Put the bottle with a black pump on the toilet.", "Pick", "SoapBottle", ""),
+    ("Set two bottles with pumps on the shelf.", "Pick Two", "SoapBottle", ""),
+    ("Stand the bottle with wine in it on the table.", "Pick", "WineBottle", ""),
+    ("Carry the box with the pencils in it to the desk.", "Stack", "Pencil", "Box"),
+    ("Set the bowl with the apple on the counter.", "Stack", "Apple", "Bowl"),
+]
+
+
+@pytest.mark.parametrize(
+    ("text", "task", "target", "container"), WITH_A_PART, ids=[w[0][:40] for w in WITH_A_PART]
+)
+def test_a_part_named_with_with(text: str, task: str, target: str, container: str) -> None:
+    a = interpret(text, VOCAB)
+    assert (a.task_type, a.object_target, a.mrecep_target) == (task, target, container), a.cues
+
+
+def test_furniture_words_name_the_piece_a_dictionary_gives() -> None:
+    bedroom = ["Watch", "CellPhone", "Dresser", "Bed", "Desk", "Drawer", "SideTable"]
+    assert interpret("Set the watch on the bedside table", bedroom).parent_target == "SideTable"
+    assert interpret("Put the phone on the end table", bedroom).parent_target == "SideTable"
+    kitchen = ["Egg", "Mug", "CounterTop", "Fridge", "Microwave", "Cabinet", "DiningTable"]
+    assert interpret("Leave the mug on the dining table", kitchen).parent_target == "DiningTable"
+    assert interpret("Put the mug in the cupboard", kitchen).parent_target == "Cabinet"
+    assert interpret("Put the pen on the writing table", VOCAB).parent_target == "Desk"
 
 
 # -- self-QA and plans ------------------------------------------------------------------------
