@@ -122,3 +122,37 @@ def test_an_object_the_agent_cannot_see_where_it_went_is_not_tried_again_first()
         assert again.success, again.message
     finally:
         rooms.close()
+
+
+def test_the_interaction_pose_gives_way_to_a_cell_the_target_shows_from(worlds) -> None:
+    """ALFRED's pose is taken when the target shows from it; when it does not, the next best
+    cell it shows from; when it shows from none of them, the pose all the same."""
+    from workbench.sim.household.navigation import GoalRequest
+
+    w = worlds["FloorPlan301"]
+    w.reset(0)
+    fg = w.floor_grid
+    reach = w.scene.spec.agent.reach
+    cam_h = w.scene.spec.agent.camera_height
+    start = fg.nearest(w.controller.agent_xy())
+    checked = 0
+    for f in w.spec.furniture:
+        if f.stand is None:
+            continue
+        point = w.scene.furniture[f.id].interact_point
+        req = GoalRequest(np.asarray(point[:2]), float(point[2]), None, None, reach)
+        posed = fg.choose(start, req, cam_h, f.stand)
+        if np.linalg.norm(fg.points[posed] - np.asarray(f.stand)) >= 0.13:
+            continue  # the pose is not usable or out of reach: not this test's case
+        assert fg.choose(start, req, cam_h, f.stand, lambda cell: True) == posed
+        assert fg.choose(start, req, cam_h, f.stand, lambda cell: False) == posed
+        tried: list[np.ndarray] = []
+
+        def not_from_the_pose(cell, posed=posed, tried=tried) -> bool:
+            tried.append(cell)
+            return not np.allclose(cell, fg.points[posed])
+
+        other = fg.choose(start, req, cam_h, f.stand, not_from_the_pose)
+        assert other != posed and np.allclose(tried[0], fg.points[posed])
+        checked += 1
+    assert checked >= 3, checked

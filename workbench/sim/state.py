@@ -89,6 +89,10 @@ class WorldState:
     unseen: set[str] = field(default_factory=set)
     """Objects the agent walked to and could not see (hidden behind or under something): the
     next Pickup or Slice of their type tries another one first."""
+    hidden: set[str] = field(default_factory=set)
+    """Those of ``unseen`` that nothing closed shut in when the agent came to them (behind or
+    under something from every place it could stand): a Pickup or Slice of their type takes
+    one shut in a closed container before them."""
     missed: str | None = None
     """The object the last step walked to and could not see, if it did: an Open right after
     opens what the robot is looking into."""

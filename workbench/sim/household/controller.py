@@ -4,22 +4,24 @@ Each subgoal ``(action, object[, receptacle])`` runs in three phases:
 
 1. *Type checks* that need no looking (the type exists in the scene, is pickupable / openable /
    toggleable / sliceable, the receptacle type accepts the object) fail at once.
-2. *Instance choice and navigation* (:mod:`workbench.sim.household.queries`): for a Pickup or Slice, the
-   instances not enclosed in a closed container first, then the nearest to the agent (right after
-   a Put of the same type, a *different* instance than the one just put down, so "Pickup Spoon"
-   twice fetches two spoons, even with a container opened in between; right after putting
-   something into a mug, that mug; right after opening a container, one inside it); for a Put,
-   an open, accepting, roomy receptacle instance — the one this type went into before, if any —
-   nearest to the agent; for Open/Toggle the nearest instance (an Open while holding something
-   of a kind put into one before: that one), for Close the nearest open one.
-   The agent walks the free floor to a standing pose facing the target (see
-   :mod:`workbench.sim.household.navigation`) and the head camera looks at it.
+2. *Instance choice and navigation* (:mod:`workbench.sim.household.queries`): for a Pickup or
+   Slice, the instances not enclosed in a closed container first, then the nearest to the agent
+   (right after a Put of the same type, a *different* instance than the one just put down, so
+   "Pickup Spoon" twice fetches two spoons, even with a container opened or closed in between,
+   while a Slice cuts the one just put down; right after putting something into a mug, that
+   mug; right after opening a container, one inside it); for a Put, an open, accepting, roomy
+   receptacle instance — the one this type went into before, if any — nearest to the agent;
+   for Open the nearest instance (an Open while holding something of a kind put into one
+   before: that one), for Close the nearest open one, for a ToggleOff the nearest one that is
+   on, for a ToggleOn right after a Put the one serving where the object went (the faucet over
+   that basin). The agent walks the floor to a standing pose facing the target from which the
+   head camera shows it (see :mod:`workbench.sim.household.floor_grid`) and looks at it.
 3. *State checks and the action*: hands full / nothing held / wrong object held / no knife,
-   within reach, visible in the egocentric frame (enough segmentation pixels), open / closed /
-   on / off, door open, already sliced, room on the receptacle. Then the action and its side
-   effects: the microwave heats its contents when switched on, the fridge cools its contents
-   when closed, the faucet cleans what is in the sink basin when switched on, slicing replaces
-   the object by its three pieces in place.
+   within reach (for a Put, the free spot nearest the agent), visible in the egocentric frame
+   (enough segmentation pixels), open / closed / on / off, door open, already sliced, room on
+   the receptacle. Then the action and its side effects: the microwave heats its contents when
+   switched on, the fridge cools its contents when closed, a faucet cleans what is in the sink
+   basin under it when switched on, slicing replaces the object by its three pieces in place.
 
 Every violated precondition is an :class:`~workbench.core.types.Outcome` with ``success=False``
 and a typed :class:`~workbench.core.types.FailureReason`. Failure injection reaches into phase 2
@@ -39,7 +41,7 @@ from workbench.sim.household.alfred_actions import walk_actions
 from workbench.sim.household.camera import EgoCamera
 from workbench.sim.household.floor_grid import FloorGrid
 from workbench.sim.household.motion import Collision, Mover
-from workbench.sim.household.navigation import HEAD_OFFSET, GoalRequest, NavGrid
+from workbench.sim.household.navigation import GoalRequest, NavGrid
 from workbench.sim.household.queries import SceneQueries
 from workbench.sim.household.scene import KitchenScene
 from workbench.sim.state import WorldState
@@ -197,20 +199,10 @@ class Controller(SceneQueries):
         if start is None:
             return None
         cam_h = self.scene.spec.agent.camera_height
-        sc = self.scene
-        bodies = set()
-        if target in sc.objects:
-            bodies.add(sc.objects[target].body)
-        elif target in sc.furniture:
-            bodies.add(sc.furniture[target].body)
-
-        def sees(cell: np.ndarray) -> bool:
-            d = np.asarray(point[:2], dtype=float) - cell
-            eye = np.array([*(cell + HEAD_OFFSET * d / max(np.linalg.norm(d), 1e-6)), cam_h])
-            hit = sc.client.rayTest(eye.tolist(), np.asarray(point, dtype=float).tolist())[0]
-            return hit[0] < 0 or hit[0] in bodies or hit[2] > 0.97
-
-        goal = floor.choose(start, req, cam_h, stand, sees if bodies else None)
+        known = target in self.scene.objects or target in self.scene.furniture
+        goal = floor.choose(
+            start, req, cam_h, stand, self._sees_from(target, point) if known else None
+        )
         if goal is None:
             return None
         cells = floor.route(start, self.state.agent[2], goal)
@@ -220,6 +212,24 @@ class Controller(SceneQueries):
         if np.linalg.norm(floor.points[start] - here) > 1e-3:
             wps.insert(0, floor.points[start].copy())  # onto the grid first
         return wps
+
+    def _sees_from(self, target: str, point: np.ndarray):
+        """Whether the head camera, standing on a cell and looking at ``point``, would show
+        enough of ``target`` (the same pixel test an action makes on arrival)."""
+        st = self.state
+        goal = tuple(float(v) for v in point)
+
+        def sees(cell: np.ndarray) -> bool:
+            saved = st.agent, st.gaze
+            x, y = float(cell[0]), float(cell[1])
+            st.agent = (x, y, math.atan2(goal[1] - y, goal[0] - x))
+            st.gaze = goal
+            try:
+                return self.camera.target_pixels(st, target) >= self.camera.min_pixels
+            finally:
+                st.agent, st.gaze = saved
+
+        return sees
 
     def _route_on_free_floor(self, req: GoalRequest) -> list[np.ndarray] | None:
         """Waypoints over the occupancy grid to where ``req`` is best met."""
@@ -274,11 +284,16 @@ class Controller(SceneQueries):
                 self.state.last_put = (subgoal.object, out.instance)
                 self.state.put_into[subgoal.object] = out.instance
             elif act != "Pickup" and not (
-                act in ("Open", "Close")
-                and self.state.last_put is not None
-                and out.instance != self.state.last_put[1]
+                act == "Close"
+                or (
+                    act == "Open"
+                    and self.state.last_put is not None
+                    and out.instance != self.state.last_put[1]
+                )
             ):
-                self.state.last_put = None  # opening another container keeps it (Pick Two)
+                # closing a container, or opening another, keeps it (Pick Two); opening the one
+                # it went into, to take it out again (Cool, Heat), does not
+                self.state.last_put = None
             self.state.just_opened = out.instance if act == "Open" else None
         return out
 
@@ -348,11 +363,20 @@ class Controller(SceneQueries):
         nearest *open* one, if any is; an Open the nearest *closed* one, if any is (holding
         something, one with room for it, if any has; right after a step that came to an object
         and could not see it, the one the robot is looking into); and an Open while holding
-        something of a kind put into one of them before, that one.
+        something of a kind put into one of them before, that one. A ToggleOff takes the
+        nearest one that is *on*, a ToggleOn the nearest one that is off, and right after a Put
+        the one serving where the object went (the faucet over that basin, that microwave).
         """
         cands = self.furniture_of(sg.object)
         if sg.action == "Close":
             cands = [f for f in cands if self.state.furniture[f].open] or cands
+        if sg.action in ("ToggleOn", "ToggleOff"):
+            want_on = sg.action == "ToggleOff"
+            cands = [f for f in cands if self.state.furniture[f].on == want_on] or cands
+            lp = self.state.last_put
+            if sg.action == "ToggleOn" and lp is not None:
+                where = lp[1] if lp[1] in self.scene.furniture else self.root_furniture(lp[1])
+                cands = [f for f in cands if self.serves(f) == where] or cands
         if sg.action == "Open":
             # open one that is closed; holding something, one with room for it if any has
             shut = [f for f in cands if not self.state.furniture[f].open]
@@ -376,15 +400,38 @@ class Controller(SceneQueries):
             fail = self._check_at_hand(sg, inst, fur.interact_point)
         return inst, mover, fail
 
+    def serves(self, fid: str) -> str | None:
+        """The receptacle appliance ``fid`` acts on: a faucet's nearest sink basin (the water
+        falls there), any other appliance itself."""
+        fur = self.scene.furniture[fid]
+        if fur.type != "Faucet":
+            return fid
+        here = np.asarray(fur.interact_point[:2], dtype=float)
+        basins = self.furniture_of("SinkBasin")
+        if not basins:
+            return None
+        return min(
+            basins,
+            key=lambda b: (
+                round(float(np.linalg.norm(self.scene.furniture[b].interact_point[:2] - here)), 6),
+                b,
+            ),
+        )
+
     def _looked_into(self, cands: list[str]) -> list[str]:
-        """Those of ``cands`` whose bounds hold the point the robot's gaze rests on."""
+        """Those of ``cands`` whose bounds hold the point the robot's gaze rests on (to within
+        5 cm); those that hold it inside first (drawers stacked close)."""
         gaze = np.asarray(self.state.gaze, dtype=float)
-        out = []
+        off = {}
         for f in cands:
             lo, hi = self.scene.furniture_aabb(f)
-            if np.all(gaze >= np.asarray(lo) - 0.05) and np.all(gaze <= np.asarray(hi) + 0.05):
-                out.append(f)
-        return out
+            out_by = float(np.max(np.maximum(np.asarray(lo) - gaze, gaze - np.asarray(hi))))
+            if out_by <= 0.05:
+                off[f] = max(out_by, 0.0)
+        if not off:
+            return []
+        least = min(off.values())
+        return [f for f in cands if f in off and off[f] <= least + 1e-9]
 
     def _check_at_hand(self, sg: Subgoal, inst: str, point: np.ndarray) -> Outcome | None:
         """The failure when ``inst`` (at ``point``) is out of reach or not visible, else None."""
@@ -402,9 +449,12 @@ class Controller(SceneQueries):
         fail = self._check_at_hand(sg, inst, self.object_point(inst))
         if fail is not None and fail.reason == R.NOT_VISIBLE:
             self.state.unseen.add(inst)
+            if not self.enclosed(inst):
+                self.state.hidden.add(inst)
             self.state.missed = inst
         else:
             self.state.unseen.discard(inst)
+            self.state.hidden.discard(inst)
         return fail
 
     def _pickup(self, sg: Subgoal, on_motion, hooks) -> Outcome:
@@ -463,10 +513,7 @@ class Controller(SceneQueries):
             return self._fail(sg, R.NOTHING_HELD, "not holding anything", inst)
         if st.objects[held].type != sg.object:
             return self._fail(sg, R.WRONG_OBJECT_HELD, f"holding {held}, not a {sg.object}", inst)
-        if (
-            self.horizontal_distance(self.receptacle_point(inst, held)[0])
-            > self.scene.spec.agent.reach
-        ):
+        if self.horizontal_distance(self._put_point(inst, held)) > self.scene.spec.agent.reach:
             return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
         if not is_obj and rules.is_openable(rtype) and not st.furniture[inst].open:
             return self._fail(sg, R.RECEPTACLE_CLOSED, f"{inst} is closed", inst)
@@ -479,6 +526,14 @@ class Controller(SceneQueries):
             return self._fail(sg, R.NO_ROOM, f"no room for {held} in {inst}", inst)
         self.place(mover, held, spot, inst)
         return self._ok(sg, f"put {held} in/on {inst}", inst)
+
+    def _put_point(self, inst: str, held: str) -> np.ndarray:
+        """Where ``held`` would go on ``inst``: the free spot nearest the agent (on a large
+        table the near edge, not the middle), else the point the agent looks at."""
+        spot = self.find_spot(inst, held)
+        if spot is not None:
+            return np.asarray(spot.position, dtype=float)
+        return self.receptacle_point(inst, held)[0]
 
     def place(self, mover: Mover, oid: str, spot: placement.Spot, owner: str) -> None:
         """Release ``oid`` (held or not) at ``spot`` of ``owner`` and let it settle."""
@@ -586,9 +641,7 @@ class Controller(SceneQueries):
                     st.heated.add(oid)
                     st.touched.add(oid)
         if turning_on and typ == "Faucet":
-            basin = self.nearest(
-                self.furniture_of("SinkBasin"), lambda f: self.scene.furniture[f].interact_point
-            )
+            basin = self.serves(inst)
             for oid in st.descendants(basin) if basin else []:
                 o = st.objects[oid]
                 o.dirty = False
@@ -605,7 +658,7 @@ class Controller(SceneQueries):
             return self._fail(sg, R.ALREADY_SLICED, f"a {typ} is already sliced")
         if not rules.is_sliceable(typ):
             return self._fail(sg, R.NOT_SLICEABLE, f"a {typ} cannot be sliced")
-        inst = self.select_object(typ)
+        inst = self.select_object(typ, slicing=True)
         if inst is None:
             if any(o.sliced for o in self.state.objects.values() if o.type == typ):
                 return self._fail(sg, R.ALREADY_SLICED, f"every {typ} is already sliced")

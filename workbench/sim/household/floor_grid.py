@@ -7,9 +7,9 @@ than its radius (an open door or a pulled-out drawer takes cells away until it i
 Two neighbours are joined when the body also fits half way between them. A route is the
 fewest ALFRED actions (a move is one, a quarter turn one) from where the agent stands and faces;
 the place to go is the interaction pose ALFRED gives for a receptacle (``stand``) when it is
-usable and out of the door's way, else the usable cell that views the target best (the
-occupancy grid's preferences: a distance for the target's height, in front of an enclosing
-piece, within reach, not far) from which nothing stands between the eye and the target.
+usable, out of the door's way and the target shows from it, else the usable cell that views
+the target best (the occupancy grid's preferences: a distance for the target's height, in front
+of an enclosing piece, within reach, not far) from which the target shows in the head camera.
 """
 
 from __future__ import annotations
@@ -28,6 +28,9 @@ MARGIN = 0.005
 
 DIRS = ((1, 0), (0, 1), (-1, 0), (0, -1))
 """The four headings, counter-clockwise from world +x."""
+
+SEEN_TRIES = 16
+"""How many of the best-placed cells are tried, in order, for one the target shows from."""
 
 
 def polygon_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -184,19 +187,22 @@ class FloorGrid:
         idx = np.nonzero(allowed)[0]
         if len(idx) == 0:
             return None
+        posed = None
         if stand is not None:
             k = self.nearest(np.asarray(stand), allowed)
             if k is not None and np.linalg.norm(self.points[k] - np.asarray(stand)) < 0.13:
                 dist = float(np.linalg.norm(self.points[k] - req.target_xy))
                 if dist <= req.reach - 0.05:
-                    return k
+                    posed = k
+                    if sees is None or sees(self.points[k]):
+                        return k
         cost = standing_cost(self.points[idx], req, camera_h, self.points[start])
         order = idx[np.lexsort((idx, cost))]
         if sees is not None:
-            for k in order[:8]:
-                if sees(self.points[int(k)]):
+            for k in order[:SEEN_TRIES]:
+                if int(k) != posed and sees(self.points[int(k)]):
                     return int(k)
-        return int(order[0])
+        return posed if posed is not None else int(order[0])
 
     # ------------------------------------------------------------------ how to get there
 

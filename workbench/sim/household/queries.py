@@ -137,13 +137,15 @@ class SceneQueries:
             return None
         return min(ids, key=lambda i: (round(self.horizontal_distance(point_of(i)), 6), i))
 
-    def select_object(self, typ: str) -> str | None:
+    def select_object(self, typ: str, slicing: bool = False) -> str | None:
         """Choose the instance a Pickup or Slice of ``typ`` acts on.
 
         Order: not the instance of this type that was just put down (Pick Two picks a second
-        one), not enclosed in a closed container, the receptacle something was just put into
-        (Stack picks up that mug), inside the container just opened ("open the fridge, take the
-        apple"), not one the agent went to and could not see, nearest.
+        one; a Slice takes that very one: it was put there to be cut), not one the agent came
+        to and could not see with nothing shut around it, not enclosed in a closed container,
+        the receptacle something was just put into (Stack picks up that mug), inside the
+        container just opened ("open the fridge, take the apple"), not one the agent went to
+        and could not see, nearest.
         """
         cands = [o for o in self.active_objects(typ) if not self.state.objects[o].held]
         if not cands:
@@ -154,8 +156,10 @@ class SceneQueries:
         opened = self.state.just_opened
 
         def key(o: str):
+            put_there = just_put is not None and self.state.objects[o].parent == just_put
             return (
-                just_put is not None and self.state.objects[o].parent == just_put,
+                put_there != slicing,
+                o in self.state.hidden,
                 self.enclosed(o),
                 o != filled,
                 opened is not None and self.root_furniture(o) != opened,
