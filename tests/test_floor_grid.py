@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from workbench.core.types import Subgoal
-from workbench.sim.household.floor_grid import FloorGrid
+from workbench.sim.household.floor_grid import SEEN_TRIES, FloorGrid
 from workbench.sim.household.floorplan import floor_plan_room
 from workbench.sim.household.world import KitchenWorld
 
@@ -126,7 +126,7 @@ def test_an_object_the_agent_cannot_see_where_it_went_is_not_tried_again_first()
 
 def test_the_interaction_pose_gives_way_to_a_cell_the_target_shows_from(worlds) -> None:
     """ALFRED's pose is taken when the target shows from it; when it does not, the next best
-    cell it shows from; when it shows from none of them, the pose all the same."""
+    cell within reach it shows from; when it shows from none of them, the pose all the same."""
     from workbench.sim.household.navigation import GoalRequest
 
     w = worlds["FloorPlan301"]
@@ -145,8 +145,17 @@ def test_the_interaction_pose_gives_way_to_a_cell_the_target_shows_from(worlds) 
         if np.linalg.norm(fg.points[posed] - np.asarray(f.stand)) >= 0.13:
             continue  # the pose is not usable or out of reach: not this test's case
         assert fg.choose(start, req, cam_h, f.stand, lambda cell: True) == posed
-        assert fg.choose(start, req, cam_h, f.stand, lambda cell: False) == posed
         tried: list[np.ndarray] = []
+
+        def from_nowhere(cell, tried=tried) -> bool:
+            tried.append(cell)
+            return False
+
+        assert fg.choose(start, req, cam_h, f.stand, from_nowhere) == posed
+        assert 1 < len(tried) <= 1 + SEEN_TRIES
+        far = [c for c in tried if np.linalg.norm(c - req.target_xy) > reach]
+        assert not far, far  # a cell the target shows from but cannot be reached is no use
+        tried.clear()
 
         def not_from_the_pose(cell, posed=posed, tried=tried) -> bool:
             tried.append(cell)

@@ -732,6 +732,37 @@ def test_feedback_does_not_clear_out_what_the_instruction_puts_there(
     assert "Clear the Apple out of the GarbageCan first." in clear
 
 
+def test_what_rides_in_the_held_box_is_not_what_fills_the_place(reasoner: OfflineReasoner) -> None:
+    """The remote lies in the box the robot carries (its centre inside the held box in the
+    frame); the card on the armchair is what leaves no room there."""
+    dets = [
+        Detection(type="ArmChair", instance="ArmChair_1", bbox=(0, 20, 120, 100), pixels=5000),
+        Detection(
+            type="Box",
+            instance="Box_1",
+            bbox=(30, 40, 90, 110),
+            pixels=2500,
+            attributes={"held": True},
+        ),
+        Detection(
+            type="RemoteControl", instance="RemoteControl_1", bbox=(50, 60, 70, 70), pixels=90
+        ),
+        Detection(type="CreditCard", instance="CreditCard_1", bbox=(5, 25, 15, 30), pixels=40),
+        det("SideTable"),
+    ]
+    common = {
+        "instruction": "Put a remote in a box, then put the box on an armchair",
+        "subgoal": "Put(Box, ArmChair)",
+        "held": "Box",
+    }
+    v = reasoner.generate(request("validity", images=[dets], **common)).text
+    fb = reasoner.generate(
+        request("feedback", images=[dets], validity=v, actions=ACTIONS, **common)
+    ).text
+    assert "Clear the CreditCard out of the ArmChair first." in fb, fb
+    assert "Pickup(CreditCard)" in fb and "RemoteControl" not in fb
+
+
 @pytest.mark.parametrize("template", ["tp", "tp_nostd", "cot"])
 def test_a_prohibition_is_not_a_task(reasoner: OfflineReasoner, template: str) -> None:
     common = {

@@ -5,7 +5,7 @@ Each test runs the expert's subgoals of one real record of ``valid_seen`` (the r
 at the record's seed) and checks the step that failed before: the faucet over the basin the object
 went into, the apple put into the pan is the one sliced, the second Pickup of a Pick Two after
 closing the drawer fetches the other newspaper, a drawer is opened from where it shows, a mug goes
-on the near edge of a large night stand.
+on the near edge of a large night stand, the card that fills an armchair is the one cleared off.
 """
 
 from __future__ import annotations
@@ -172,3 +172,20 @@ def test_an_object_hidden_in_an_open_drawer_gives_way_to_one_shut_in_another(
     assert again.instance == first.instance and not ctl.enclosed(first.instance)
     other = ctl.execute(Subgoal(action="Pickup", object="Cloth"))
     assert other.instance != first.instance
+
+
+def test_a_pickup_after_a_put_found_no_room_clears_that_place(records, rooms) -> None:
+    """FloorPlan214: a credit card on the armchair leaves no room for the box; the card picked
+    up next is that one, not the nearest card, and the box then goes on the armchair."""
+    w = room(records, rooms, "RemoteControl-Box-ArmChair-214/trial_T20190907_120634_187855#0")
+    ctl = w.controller
+    run(w, "Pickup RemoteControl; Put RemoteControl Box; Pickup Box")
+    full = ctl.execute(Subgoal(action="Put", object="Box", receptacle="ArmChair"))
+    assert not full.success and full.reason == "no_room", full
+    cards = [
+        o for o in ctl.active_objects("CreditCard") if w.state.objects[o].parent == full.instance
+    ]
+    assert cards
+    card = run(w, "Put Box SideTable; Pickup CreditCard")[1].instance
+    assert card in cards
+    run(w, "Put CreditCard SideTable; Pickup Box; Put Box ArmChair")

@@ -350,20 +350,32 @@ def _occupant(receptacle: str, obj: str, seen: dict[str, list[Detection]]) -> st
     return ""
 
 
+def _centre_in(d: Detection, box: tuple) -> bool:
+    cx, cy = (d.bbox[0] + d.bbox[2]) / 2, (d.bbox[1] + d.bbox[3]) / 2
+    return box[0] <= cx <= box[2] and box[1] <= cy <= box[3]
+
+
 def _loose_inside(receptacle: str, seen: dict[str, list[Detection]], exclude: set[str]) -> str:
-    """The largest loose object whose centre lies in the receptacle's box."""
+    """The largest loose object whose centre lies in the receptacle's box; not one held, nor
+    one lying in a container the robot holds (a remote in the box it carries goes where the
+    box goes)."""
+    in_hand = [
+        d.bbox
+        for t, dets in seen.items()
+        if t in af.MOVABLE_RECEPTACLES
+        for d in dets
+        if d.attributes.get("held")
+    ]
     best: tuple[int, str] | None = None
     for r in seen.get(receptacle, []):
-        x0, y0, x1, y1 = r.bbox
         for t, dets in seen.items():
             if t == receptacle or t in exclude or t not in af.PICKUPABLE:
                 continue
             for d in dets:
-                cx, cy = (d.bbox[0] + d.bbox[2]) / 2, (d.bbox[1] + d.bbox[3]) / 2
                 if (
                     not d.attributes.get("held")
-                    and x0 <= cx <= x1
-                    and y0 <= cy <= y1
+                    and not any(_centre_in(d, box) for box in in_hand)
+                    and _centre_in(d, r.bbox)
                     and (best is None or d.pixels > best[0])
                 ):
                     best = (d.pixels, t)

@@ -9,7 +9,8 @@ Each subgoal ``(action, object[, receptacle])`` runs in three phases:
    (right after a Put of the same type, a *different* instance than the one just put down, so
    "Pickup Spoon" twice fetches two spoons, even with a container opened or closed in between,
    while a Slice cuts the one just put down; right after putting something into a mug, that
-   mug; right after opening a container, one inside it); for a Put, an open, accepting, roomy
+   mug; right after opening a container, one inside it; right after a Put found no room on a
+   receptacle, one lying there); for a Put, an open, accepting, roomy
    receptacle instance — the one this type went into before, if any — nearest to the agent;
    for Open the nearest instance (an Open while holding something of a kind put into one
    before: that one), for Close the nearest open one, for a ToggleOff the nearest one that is
@@ -475,6 +476,8 @@ class Controller(SceneQueries):
             return fail
         o = st.objects[inst]
         rels = mover.riders(inst)
+        if st.crowded is not None and o.parent == st.crowded:
+            st.crowded = None  # room made
         o.parent, o.region, o.held = None, None, True
         st.held = inst
         st.touched.add(inst)
@@ -523,7 +526,10 @@ class Controller(SceneQueries):
             return self._fail(sg, R.DOES_NOT_FIT, f"{held} does not fit in {inst}", inst)
         spot = self.find_spot(inst, held)
         if spot is None:
+            st.crowded = inst
             return self._fail(sg, R.NO_ROOM, f"no room for {held} in {inst}", inst)
+        if st.crowded == inst:
+            st.crowded = None
         self.place(mover, held, spot, inst)
         return self._ok(sg, f"put {held} in/on {inst}", inst)
 

@@ -9,7 +9,8 @@ fewest ALFRED actions (a move is one, a quarter turn one) from where the agent s
 the place to go is the interaction pose ALFRED gives for a receptacle (``stand``) when it is
 usable, out of the door's way and the target shows from it, else the usable cell that views
 the target best (the occupancy grid's preferences: a distance for the target's height, in front
-of an enclosing piece, within reach, not far) from which the target shows in the head camera.
+of an enclosing piece, within reach, not far) from which the target shows in the head camera,
+trying only cells within reach.
 """
 
 from __future__ import annotations
@@ -30,7 +31,8 @@ DIRS = ((1, 0), (0, 1), (-1, 0), (0, -1))
 """The four headings, counter-clockwise from world +x."""
 
 SEEN_TRIES = 16
-"""How many of the best-placed cells are tried, in order, for one the target shows from."""
+"""How many of the best-placed cells within reach are tried, in order, for one the target
+shows from."""
 
 
 def polygon_distance(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -199,7 +201,8 @@ class FloorGrid:
         cost = standing_cost(self.points[idx], req, camera_h, self.points[start])
         order = idx[np.lexsort((idx, cost))]
         if sees is not None:
-            for k in order[:SEEN_TRIES]:
+            near = np.linalg.norm(self.points[order] - req.target_xy, axis=1) <= req.reach - 0.05
+            for k in order[near][:SEEN_TRIES]:
                 if int(k) != posed and sees(self.points[int(k)]):
                     return int(k)
         return posed if posed is not None else int(order[0])
@@ -244,4 +247,4 @@ class FloorGrid:
         return [self.points[k].copy() for k in cells[1:]]
 
 
-__all__ = ["FloorGrid", "polygon_distance"]
+__all__ = ["SEEN_TRIES", "FloorGrid", "polygon_distance"]

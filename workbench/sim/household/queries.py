@@ -141,7 +141,8 @@ class SceneQueries:
         """Choose the instance a Pickup or Slice of ``typ`` acts on.
 
         Order: not the instance of this type that was just put down (Pick Two picks a second
-        one; a Slice takes that very one: it was put there to be cut), not one the agent came
+        one; a Slice takes that very one: it was put there to be cut), for a Pickup one lying
+        on the receptacle a Put just found no room on (clearing it), not one the agent came
         to and could not see with nothing shut around it, not enclosed in a closed container,
         the receptacle something was just put into (Stack picks up that mug), inside the
         container just opened ("open the fridge, take the apple"), not one the agent went to
@@ -154,11 +155,13 @@ class SceneQueries:
         just_put = lp[1] if lp is not None and lp[0] == typ else None
         filled = lp[1] if lp is not None else None
         opened = self.state.just_opened
+        crowded = None if slicing else self.state.crowded
 
         def key(o: str):
             put_there = just_put is not None and self.state.objects[o].parent == just_put
             return (
                 put_there != slicing,
+                crowded is not None and self.state.objects[o].parent != crowded,
                 o in self.state.hidden,
                 self.enclosed(o),
                 o != filled,
