@@ -144,16 +144,30 @@ def test_a_put_reaches_the_near_edge_of_a_large_table(records, rooms) -> None:
 
 
 def test_an_open_after_a_failed_look_opens_the_drawer_the_gaze_rests_inside(records, rooms) -> None:
-    """FloorPlan222's coffee table has drawers stacked close: the gaze on the hidden watch lies
-    within a few centimetres of a lower drawer's bounds too, and inside those of the drawer
-    that holds it."""
-    w = room(records, rooms, "Watch-None-SideTable-222/trial_T20190909_051813_197569#0")
+    """FloorPlan222's coffee table has drawers stacked close: the gaze on a watch shut in one
+    of them lies within a few centimetres of a neighbour's bounds too, and inside those of the
+    drawer that holds it. Whichever drawer holds the watch, the Open opens that one."""
+    trial = "Watch-None-SideTable-222/trial_T20190909_051813_197569#0"
+    w = room(records, rooms, trial)
     ctl = w.controller
-    missed = ctl.execute(Subgoal(action="Pickup", object="Watch"))
-    assert not missed.success and ctl.enclosed(missed.instance)
-    opened = run(w, "Open Drawer")[0]
-    assert opened.instance == ctl.root_furniture(missed.instance)
-    run(w, "Pickup Watch")
+    drawers = [d for d in ctl.furniture_of("Drawer") if d.startswith("Drawer")]
+    checked = 0
+    for drawer in drawers:
+        w = room(records, rooms, trial)
+        watches = ctl.active_objects("Watch")
+        if not ctl.has_room(drawer, watches[0]):
+            continue
+        for oid in watches:
+            try:
+                w.place_object(oid, drawer)
+            except Exception:
+                break
+        else:
+            missed = ctl.execute(Subgoal(action="Pickup", object="Watch"))
+            assert not missed.success and ctl.enclosed(missed.instance), missed.message
+            assert run(w, "Open Drawer")[0].instance == drawer
+            checked += 1
+    assert checked >= 4, checked
 
 
 def test_an_object_hidden_in_an_open_drawer_gives_way_to_one_shut_in_another(
