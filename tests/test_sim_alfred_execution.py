@@ -173,19 +173,22 @@ def test_an_open_after_a_failed_look_opens_the_drawer_the_gaze_rests_inside(reco
 def test_an_object_hidden_in_an_open_drawer_gives_way_to_one_shut_in_another(
     records, rooms
 ) -> None:
-    """FloorPlan423: a cloth the agent cannot see even with its drawer open is not fetched a
-    third time while other cloths lie in drawers still shut."""
+    """FloorPlan423 keeps its cloths in drawers. One the agent came to and could not see with
+    its drawer open is not fetched again while other cloths lie in drawers still shut; one it
+    could not see because its drawer was shut is fetched once the drawer is open."""
     w = room(records, rooms, "Cloth-None-Drawer-423/trial_T20190908_140701_251653#2")
     ctl = w.controller
+    cloths = ctl.active_objects("Cloth")
+    assert len(cloths) >= 2 and all(ctl.enclosed(c) for c in cloths)
     first = ctl.execute(Subgoal(action="Pickup", object="Cloth"))
-    assert not first.success
-    run(w, "Open Drawer")
-    again = ctl.execute(Subgoal(action="Pickup", object="Cloth"))
-    if again.success:
-        pytest.skip("the cloth shows once its drawer is open")
-    assert again.instance == first.instance and not ctl.enclosed(first.instance)
-    other = ctl.execute(Subgoal(action="Pickup", object="Cloth"))
-    assert other.instance != first.instance
+    assert not first.success and first.instance in w.state.unseen
+    assert first.instance not in w.state.hidden  # its drawer was shut
+    drawer = run(w, "Open Drawer")[0].instance
+    assert drawer == ctl.root_furniture(first.instance)
+    assert ctl.select_object("Cloth") == first.instance
+    w.state.hidden.add(first.instance)  # as if it stayed out of sight with the drawer open
+    other = ctl.select_object("Cloth")
+    assert other != first.instance and ctl.enclosed(other)
 
 
 def test_a_pickup_after_a_put_found_no_room_clears_that_place(records, rooms) -> None:
@@ -203,3 +206,26 @@ def test_a_pickup_after_a_put_found_no_room_clears_that_place(records, rooms) ->
     card = run(w, "Put Box SideTable; Pickup CreditCard")[1].instance
     assert card in cards
     run(w, "Put CreditCard SideTable; Pickup Box; Put Box ArmChair")
+
+
+def test_the_pickup_after_rinsing_takes_the_bar_that_was_rinsed(records, rooms) -> None:
+    """FloorPlan423 has soap bars about the room: the Pickup after the faucet ran takes the one
+    in the basin, not the one nearest where the agent stands at the faucet."""
+    w = room(records, rooms, "SoapBar-None-Drawer-423/trial_T20190906_202340_749336#0")
+    ctl = w.controller
+    assert len(ctl.active_objects("SoapBar")) >= 2
+    washed = run(w, "Pickup SoapBar; Put SoapBar SinkBasin; ToggleOn Faucet; ToggleOff Faucet")[0]
+    again = ctl.execute(Subgoal(action="Pickup", object="SoapBar"))
+    assert again.instance == washed.instance, again.message
+
+
+def test_a_put_that_cannot_reach_one_table_tries_another_next(records, rooms) -> None:
+    """FloorPlan329: the night stand nearest the agent is out of reach from every cell; the
+    repeated Put goes to the other one."""
+    w = room(records, rooms, "Book-None-SideTable-329/trial_T20190908_050633_745514#1")
+    ctl = w.controller
+    run(w, "Pickup Book")
+    first = ctl.execute(Subgoal(action="Put", object="Book", receptacle="SideTable"))
+    assert not first.success and first.reason == "out_of_reach", first
+    second = run(w, "Put Book SideTable")[0]
+    assert second.instance != first.instance

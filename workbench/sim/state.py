@@ -93,6 +93,9 @@ class WorldState:
     """Those of ``unseen`` that nothing closed shut in when the agent came to them (behind or
     under something from every place it could stand): a Pickup or Slice of their type takes
     one shut in a closed container before them."""
+    unreached: set[str] = field(default_factory=set)
+    """Objects and receptacles the agent walked to and could not reach from where it stood:
+    the next Pickup or Put of their type takes another one first, if there is one."""
     crowded: str | None = None
     """The receptacle the latest Put found no room on, until something is taken off it or put
     on it: a Pickup takes an object lying there first (clearing room on it)."""

@@ -448,6 +448,10 @@ class Controller(SceneQueries):
         if not self.state.objects[inst].active:
             return self._fail(sg, R.NOT_VISIBLE, f"{inst} is not there", inst)
         fail = self._check_at_hand(sg, inst, self.object_point(inst))
+        if fail is not None and fail.reason == R.OUT_OF_REACH:
+            self.state.unreached.add(inst)
+        else:
+            self.state.unreached.discard(inst)
         if fail is not None and fail.reason == R.NOT_VISIBLE:
             self.state.unseen.add(inst)
             if not self.enclosed(inst):
@@ -517,7 +521,9 @@ class Controller(SceneQueries):
         if st.objects[held].type != sg.object:
             return self._fail(sg, R.WRONG_OBJECT_HELD, f"holding {held}, not a {sg.object}", inst)
         if self.horizontal_distance(self._put_point(inst, held)) > self.scene.spec.agent.reach:
+            st.unreached.add(inst)
             return self._fail(sg, R.OUT_OF_REACH, f"{inst} is out of reach", inst)
+        st.unreached.discard(inst)
         if not is_obj and rules.is_openable(rtype) and not st.furniture[inst].open:
             return self._fail(sg, R.RECEPTACLE_CLOSED, f"{inst} is closed", inst)
         if (is_obj and self.enclosed(inst)) or not self.visible(inst):

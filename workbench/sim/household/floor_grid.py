@@ -201,7 +201,7 @@ class FloorGrid:
         cost = standing_cost(self.points[idx], req, camera_h, self.points[start])
         order = idx[np.lexsort((idx, cost))]
         if sees is not None:
-            near = np.linalg.norm(self.points[order] - req.target_xy, axis=1) <= req.reach - 0.05
+            near = np.linalg.norm(self.points[order] - req.target_xy, axis=1) <= req.reach
             for k in order[near][:SEEN_TRIES]:
                 if int(k) != posed and sees(self.points[int(k)]):
                     return int(k)

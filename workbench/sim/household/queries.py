@@ -145,8 +145,9 @@ class SceneQueries:
         on the receptacle a Put just found no room on (clearing it), not one the agent came
         to and could not see with nothing shut around it, not enclosed in a closed container,
         the receptacle something was just put into (Stack picks up that mug), inside the
-        container just opened ("open the fridge, take the apple"), not one the agent went to
-        and could not see, nearest.
+        container just opened ("open the fridge, take the apple"), in the receptacle an object
+        of this type was last put into ("rinse the soap, then pick it up"), not one the agent
+        went to and could not see or reach, nearest.
         """
         cands = [o for o in self.active_objects(typ) if not self.state.objects[o].held]
         if not cands:
@@ -156,6 +157,7 @@ class SceneQueries:
         filled = lp[1] if lp is not None else None
         opened = self.state.just_opened
         crowded = None if slicing else self.state.crowded
+        went = self.state.put_into.get(typ)
 
         def key(o: str):
             put_there = just_put is not None and self.state.objects[o].parent == just_put
@@ -166,7 +168,9 @@ class SceneQueries:
                 self.enclosed(o),
                 o != filled,
                 opened is not None and self.root_furniture(o) != opened,
-                o in self.state.unseen,
+                went is not None
+                and went not in (self.state.objects[o].parent, self.root_furniture(o)),
+                o in self.state.unseen or o in self.state.unreached,
                 round(self.horizontal_distance(self.object_point(o)), 6),
                 o,
             )
@@ -253,6 +257,7 @@ class SceneQueries:
                 closed,
                 not room,
                 r != before,
+                r in self.state.unreached,
                 round(self.horizontal_distance(point), 6),
                 r,
             )
