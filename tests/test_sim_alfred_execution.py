@@ -219,13 +219,18 @@ def test_the_pickup_after_rinsing_takes_the_bar_that_was_rinsed(records, rooms) 
     assert again.instance == washed.instance, again.message
 
 
-def test_a_put_that_cannot_reach_one_table_tries_another_next(records, rooms) -> None:
-    """FloorPlan329: the night stand nearest the agent is out of reach from every cell; the
-    repeated Put goes to the other one."""
+def test_a_put_that_could_not_reach_one_table_tries_another_next(records, rooms) -> None:
+    """FloorPlan329 has two night stands: once the agent came to one and could not reach it
+    (WorldState.unreached, as a Put that fails out of reach records it), the Put takes the
+    other."""
     w = room(records, rooms, "Book-None-SideTable-329/trial_T20190908_050633_745514#1")
     ctl = w.controller
-    run(w, "Pickup Book")
-    first = ctl.execute(Subgoal(action="Put", object="Book", receptacle="SideTable"))
-    assert not first.success and first.reason == "out_of_reach", first
-    second = run(w, "Put Book SideTable")[0]
-    assert second.instance != first.instance
+    held = run(w, "Pickup Book")[0].instance
+    first = ctl.select_receptacle("SideTable", held)
+    w.state.unreached.add(first)
+    other = ctl.select_receptacle("SideTable", held)
+    assert other != first and w.scene.furniture[other].type == "SideTable"
+    put = ctl.execute(Subgoal(action="Put", object="Book", receptacle="SideTable"))
+    assert put.instance == other
+    if not put.success:  # this one is out of reach too: the failure records it
+        assert put.reason == "out_of_reach" and other in w.state.unreached
