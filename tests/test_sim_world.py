@@ -270,3 +270,26 @@ def test_meshes_mirror_the_scene(world: KitchenWorld) -> None:
     door = next(p for p in world.meshes() if p.instance == "Fridge_1" and p.link == "door")
     before = next(p for p in parts if p.instance == "Fridge_1" and p.link == "door")
     assert door.orientation != before.orientation
+
+
+def test_every_seed_lays_out_a_crowded_room_and_always_the_same_way() -> None:
+    """The living room's pillows go onto its seats in a random order, which now and then leaves
+    no seat for the last one: that layout is drawn again, so every seed resets (here 200 of them,
+    3.5% of which crowded the seats on their first draw), and a seed always gives the same room."""
+    living = load_world("livingroom-v1")
+    try:
+        assert isinstance(living, KitchenWorld)
+        for seed in range(200):
+            living.reset(seed)
+        for seed in (75, 97):  # crowded on the first draw
+            living._resets.clear()
+            living.reset(seed)
+            first = placements(living)
+            living._resets.clear()
+            living.reset(seed)
+            assert placements(living) == first
+            assert all(
+                living.state.objects[o].active for o in living.scene.objects if "Pillow" in o
+            )
+    finally:
+        living.close()

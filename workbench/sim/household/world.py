@@ -55,6 +55,10 @@ of a reset (see :meth:`KitchenWorld.reset`)."""
 RESETS_KEPT = 4
 """How many resets (by seed) a world keeps to restore."""
 
+LAYOUT_TRIES = 8
+"""How many layouts a reset draws, in turn, before it gives up on one that leaves no room for an
+object (a hand-made room's pillows drawn onto the seats in a crowding order)."""
+
 
 class KitchenWorld(BulletWorld):
     """A household world built from a scene spec (see the module docstring)."""
@@ -111,10 +115,28 @@ class KitchenWorld(BulletWorld):
             self.controller.state = kept[1].copy()
             self.controller.reset_physics_config()
             return
+        for attempt in range(LAYOUT_TRIES):
+            # a drawn layout that leaves no room for an object is drawn again, from a stream
+            # of its own (the first is the seed's own stream)
+            rng = np.random.default_rng(int(seed) if attempt == 0 else [int(seed), attempt])
+            try:
+                self._lay_out(int(seed), rng)
+                break
+            except SceneFileError:
+                if attempt == LAYOUT_TRIES - 1:
+                    raise
+        if len(self._resets) >= RESETS_KEPT:
+            old_state, _ = self._resets.pop(next(iter(self._resets)))
+            sc.client.removeState(old_state)
+        self._resets[int(seed)] = (sc.client.saveState(), self.state.copy())
+
+    def _lay_out(self, seed: int, rng: np.random.Generator) -> None:
+        """Objects, dirt and the agent laid out afresh from ``rng`` (raises
+        :class:`SceneFileError` when an object finds no room)."""
+        sc = self.scene
         sc.client.restoreState(sc.pristine)
-        rng = np.random.default_rng(int(seed))
         rnd = self.spec.randomisation
-        st = WorldState(seed=int(seed))
+        st = WorldState(seed=seed)
         for oid, info in sc.objects.items():
             dirty = False
             if info.spec is not None and info.type in rules.CLEANABLE:
@@ -142,10 +164,6 @@ class KitchenWorld(BulletWorld):
         self._place_agent(rng)
         st.walked = [st.agent[:2]]
         self.controller.sync_physics()
-        if len(self._resets) >= RESETS_KEPT:
-            old_state, _ = self._resets.pop(next(iter(self._resets)))
-            sc.client.removeState(old_state)
-        self._resets[int(seed)] = (sc.client.saveState(), st.copy())
 
     def _candidates(self, oid: str) -> tuple[list[str], list[float]]:
         spec = self.scene.objects[oid].spec
