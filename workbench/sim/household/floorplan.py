@@ -421,7 +421,7 @@ class _Layout:
             proto = proto | {"model": "slab", "shelves": [], "regions": None}
         w, d = float(proto["size"][0]), float(proto["size"][1])
         item = _Item(p.type, p.thor_id, xy, z, self._facing(xy, pose_xy), w, d, h, proto, pose_xy)
-        item.anchored = p.type in ("CounterTop", "Fridge", "Bed", "Bathtub")
+        item.anchored = p.type in ("CounterTop", "Fridge", "Bed", "Bathtub", "Sink")
         item.home = xy.copy()
         self.items.append(item)
         for g in proto.get("companions", []):
