@@ -86,6 +86,26 @@ def _rect(f) -> np.ndarray:
     )
 
 
+def test_every_sink_frames_its_own_basin_in_all_120(plans) -> None:
+    """A sink stands where ALFRED has it, with its basin inside the opening its rims leave."""
+    sinks = 0
+    for name, b in plans.items():
+        basins = [f for f in b.spec.furniture if f.type == "SinkBasin"]
+        for s in (f for f in b.spec.furniture if f.type == "Sink"):
+            sinks += 1
+            basin = min(basins, key=lambda f: math.dist(f.position[:2], s.position[:2]))
+            yaw = math.radians(s.facing_deg)
+            fw = np.array([math.cos(yaw), math.sin(yaw)])
+            right = np.array([math.sin(yaw), -math.cos(yaw)])
+            off = np.asarray(basin.position[:2]) - np.asarray(s.position[:2])
+            w, d, _ = s.size
+            bw, bd, _ = basin.size
+            # the hand-made sink's rims: 0.16 m at the back, 0.06 m at the front, 0.08 m a side
+            assert -d / 2 + 0.15 <= off @ fw - bd / 2 and off @ fw + bd / 2 <= d / 2 - 0.05, name
+            assert abs(off @ right) + bw / 2 <= w / 2 - 0.07, name
+    assert sinks >= 40
+
+
 def test_nothing_below_a_basin_reaches_into_it_in_all_120(plans) -> None:
     """A cabinet or drawer under a sink's or a bathtub's basin ends below the basin's bottom (a
     top reaching into it hid what lies in the basin)."""

@@ -611,7 +611,7 @@ class _Layout:
 
     def separate(self) -> None:
         """Pieces at the same height that overlap are pushed apart (up to 0.4 m each), then
-        narrowed; counters, fridges, beds, bathtubs and the pieces a sink brings stay put."""
+        narrowed; counters, fridges, beds, bathtubs, sinks and the pieces a sink brings stay put."""
         moved = [0.0] * len(self.items)
         for _ in range(12):
             changed = False
