@@ -56,8 +56,6 @@ _ENCLOSING = ("Fridge", "Cabinet", "Microwave", "Safe")
 """Closed receptacles with shelves inside them: a shelf named with one is part of it."""
 _LINKS = lx.words("of in inside within on onto the a an its their ,")
 """Words that may join a shelf to the container it is part of."""
-_INNER_PARTS = lx.words("inside interior bottom underside")
-"""Parts of a counter that are its cupboards ("in the bottom of the counter")."""
 
 
 @dataclass
@@ -278,26 +276,16 @@ class Reading:
 
     def as_place(self, m: Mention) -> Mention:
         """The receptacle a place phrase puts things in: the container a shelf is part of, the
-        cupboards of a counter when things go inside or under it ("in the bottom of the
-        counter")."""
+        cupboards of a counter when things go inside or under it ("inside the counter")."""
         w = self.whole(m)
         if w is not m:
             self.cues.append(f"the {m.phrase} is part of the {w.phrase} → in the {w.type}")
         if w.type != self.g.best("CounterTop"):
             return w
-        j = w.start - 1
-        while j >= 0 and self.tokens[j] in lx.DETERMINERS:
-            j -= 1
-        part = self.tokens[j - 1] if j > 0 and self.tokens[j] == "of" else ""
-        inside = w.prep_word in ("inside", "inside of", "within") or (
-            w.prep == "in" and part in _INNER_PARTS
-        )
-        if not inside:
+        if w.prep_word not in ("inside", "inside of", "within"):
             return w
         cabinet = self.g.best("Cabinet", "Drawer")
-        self.cues.append(
-            f"'{w.prep_word} the {part + ' of the ' if part else ''}{w.phrase}' → its {cabinet}"
-        )
+        self.cues.append(f"'{w.prep_word} the {w.phrase}' → its {cabinet}")
         return replace(w, type=cabinet, candidates=(cabinet,))
 
     # -- places ----------------------------------------------------------------------------
